@@ -1,0 +1,34 @@
+# The two commands a new user types: `make demo` and `make test`. Both install
+# the Debian packages they need first (scripts/install-deps.sh, quick when all is there).
+JOBS ?= 2
+PRESET ?= release
+
+.PHONY: deps build demo test test-asan bench format tidy clean
+
+deps:
+	@bash scripts/install-deps.sh
+
+build: deps
+	@cmake --preset $(PRESET) > /dev/null
+	@cmake --build --preset $(PRESET) -j $(JOBS)
+
+demo: build
+	@bash scripts/demo.sh build/$(PRESET)
+
+test: build
+	@ctest --preset $(PRESET)
+
+test-asan:
+	@$(MAKE) --no-print-directory test PRESET=asan
+
+bench: build
+	@bash scripts/bench.sh build/$(PRESET)
+
+format:
+	@clang-format -i $$(git ls-files '*.cc' '*.h')
+
+tidy: build
+	@clang-tidy -p build/$(PRESET) $$(git ls-files 'src/*.cc' 'apps/*.cc')
+
+clean:
+	@rm -rf build

@@ -1,0 +1,1 @@
+plantshadow_library(core DEPS Threads::Threads)
