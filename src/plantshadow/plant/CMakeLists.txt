@@ -1,0 +1,1 @@
+plantshadow_library(plant DEPS plantshadow_core plantshadow_geometry yaml-cpp)
