@@ -17,6 +17,7 @@ function(plantshadow_apply_flags target)
 endfunction()
 
 # plantshadow_library(NAME [DIR dir] DEPS ... [TEST_DEPS ...])
+#   A driver in a subfolder (camera/sim) is a library of its own: NAME camera_sim.
 #   Library target plantshadow_NAME (alias plantshadow::NAME) from DIR/*.cc
 #   (DIR defaults to the current folder), excluding *_test.cc and *_benchmark.cc;
 #   test target plantshadow_NAME_tests from DIR/*_test.cc, registered with CTest.
@@ -41,6 +42,7 @@ function(plantshadow_library name)
   target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${target} PUBLIC ${ARG_DEPS})
   plantshadow_apply_flags(${target})
+  set_property(GLOBAL APPEND PROPERTY PLANTSHADOW_ALL_LIBRARIES ${target})
   if(PLANTSHADOW_BUILD_TESTS AND test_sources)
     add_executable(${target}_tests ${test_sources})
     target_link_libraries(${target}_tests PRIVATE ${target} ${ARG_TEST_DEPS} GTest::gmock GTest::gtest_main)
@@ -50,4 +52,10 @@ function(plantshadow_library name)
     gtest_discover_tests(${target}_tests DISCOVERY_TIMEOUT 60
                          PROPERTIES LABELS ${name})
   endif()
+endfunction()
+
+# Links `target` against every plantshadow library defined so far (apps, benchmarks).
+function(plantshadow_link_all target)
+  get_property(libs GLOBAL PROPERTY PLANTSHADOW_ALL_LIBRARIES)
+  target_link_libraries(${target} PRIVATE ${libs})
 endfunction()

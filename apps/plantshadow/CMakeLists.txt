@@ -1,11 +1,6 @@
 # The CLI: one file per subcommand, each registering itself with command.h.
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_executable(plantshadow ${command_sources})
-set(cli_deps)
-foreach(layer IN LISTS PLANTSHADOW_LAYERS)
-  if(TARGET plantshadow_${layer})
-    list(APPEND cli_deps plantshadow_${layer})
-  endif()
-endforeach()
-target_link_libraries(plantshadow PRIVATE ${cli_deps} CLI11::CLI11)
+plantshadow_link_all(plantshadow)
+target_link_libraries(plantshadow PRIVATE CLI11::CLI11)
 plantshadow_apply_flags(plantshadow)
