@@ -1,0 +1,1 @@
+plantshadow_library(survey DEPS plantshadow_core plantshadow_geometry plantshadow_plant nlohmann_json::nlohmann_json)

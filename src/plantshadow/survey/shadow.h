@@ -1,0 +1,70 @@
+// Shadow: the digital shadow of the plant layout that one capture produced —
+// the camera's pose with its covariance, every facility's pose with its σ, and
+// what happened to every landmark. Written as layout.json; read by the
+// exporters, the flow analysis and the history.
+//
+// Units: metres and radians inside; layout.json carries degrees where the key
+// says `_deg` and millimetres where it says `_mm`, for people who open it.
+// Poses are the plant frame P (z up, floor z = 0; docs/frames.md).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "plantshadow/core/error.h"
+#include "plantshadow/geometry/planar_pose.h"
+#include "plantshadow/geometry/rigid3.h"
+
+namespace plantshadow {
+
+struct FacilityResult {
+  std::string id;
+  std::string name;
+  std::string kind;
+  int tag_id = -1;
+  bool found = false;  // false: its measure mark was not seen; the pose is not valid
+  PlanarPose plant_from_facility;
+  PlanarPose plant_from_marker;
+  // Covariance of (x, y, yaw) of plant_from_facility [m², m·rad, rad²].
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  int observations = 0;
+
+  double SigmaX() const;
+  double SigmaY() const;
+  double SigmaYaw() const;
+};
+
+struct LandmarkResult {
+  std::string id;
+  int tag_id = -1;
+  bool found = false;
+  bool rejected = false;       // left out of the resection as an outlier
+  double residual = 0.0;       // angular residual, radians
+  double normalized_residual = 0.0;  // residual / σ
+  std::string message;         // why it was rejected, for people
+};
+
+struct Shadow {
+  std::string plant_name;
+  std::string hall_name;
+  std::string captured_at;  // ISO 8601 UTC, e.g. 2026-12-12T12:00:00Z
+  std::string camera;       // the camera's Describe(), no secrets
+  std::string method;       // adjusted | paper
+  std::string strategy;     // fast | paper
+  double camera_seconds = 0.0;  // scan time on the camera's clock
+  Rigid3d plant_from_camera;
+  Eigen::Matrix<double, 6, 6> camera_covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  std::vector<FacilityResult> facilities;
+  std::vector<LandmarkResult> landmarks;
+
+  const FacilityResult* FindFacility(const std::string& id) const;
+};
+
+// layout.json
+std::string ShadowToJson(const Shadow& shadow);
+// `source` names the file in error messages.
+Result<Shadow> ShadowFromJson(const std::string& text, const std::string& source);
+
+}  // namespace plantshadow
