@@ -1,0 +1,87 @@
+// HttpClient: the camera drivers' HTTP (libcurl), with Digest authentication,
+// timeouts, and retries with exponential backoff.
+//
+// Contract:
+// - Request(step, method, path, body) sends to base_url + path. Credentials go to
+//   libcurl as CURLOPT_USERNAME/PASSWORD (never in a URL), with CURLAUTH_DIGEST
+//   (RFC 7616; Basic only when `allow_basic` and the base URL is https).
+// - A timeout, a refused or dropped connection, or an HTTP 5xx is retried up to
+//   max_attempts times, waiting backoff_initial_s * backoff_factor^k between tries;
+//   then a kTimeout (no answer) or kCamera (5xx) error. HTTP 401 is a kAuth error at
+//   once (no retry: wrong credentials do not get better). Other 4xx: kCamera.
+// - Every error message names the camera (`camera_name`, e.g. "vapix://admin@host:80"),
+//   the step ("ptz.cgi move"), and the last reply (status and first 200 bytes of
+//   the body, passed through Redact); never the password.
+// - Thread-safe: one connection, requests serialised by a mutex.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "plantshadow/core/error.h"
+
+namespace plantshadow {
+
+struct HttpOptions {
+  double timeout_s = 5.0;
+  double connect_timeout_s = 2.0;
+  int max_attempts = 3;
+  double backoff_initial_s = 0.1;
+  double backoff_factor = 2.0;
+  bool allow_basic = false;  // honoured only over https
+  Status Check() const;
+};
+
+struct HttpResponse {
+  long status = 0;
+  std::string content_type;
+  std::string body;
+  std::vector<std::string> headers;  // raw "Name: value" lines
+};
+
+class HttpClient {
+ public:
+  // base_url: "http://host:port" without a trailing slash and without user info.
+  HttpClient(std::string camera_name, std::string base_url, std::string user, std::string password,
+             HttpOptions options);
+  ~HttpClient();
+  HttpClient(const HttpClient&) = delete;
+  HttpClient& operator=(const HttpClient&) = delete;
+
+  Result<HttpResponse> Get(const std::string& step, const std::string& path);
+  Result<HttpResponse> Post(const std::string& step, const std::string& path, const std::string& body,
+                            const std::string& content_type);
+  // Get of an absolute URL (ONVIF snapshot URIs); same credentials and rules.
+  Result<HttpResponse> GetUrl(const std::string& step, const std::string& url);
+
+  const std::string& camera_name() const { return camera_name_; }
+  const std::string& base_url() const { return base_url_; }
+  const std::string& user() const { return user_; }
+  const HttpOptions& options() const { return options_; }
+  // The password, for the drivers' own authentication headers (WS-Security); never log it.
+  const std::string& password() const { return password_; }
+  // Requests sent, retries included (for tests and benchmarks).
+  int requests_sent() const { return requests_sent_; }
+
+ private:
+  Result<HttpResponse> Perform(const std::string& step, const std::string& url, const std::string* body,
+                               const std::string& content_type);
+  std::string camera_name_;
+  std::string base_url_;
+  std::string user_;
+  std::string password_;
+  HttpOptions options_;
+  std::mutex mutex_;
+  void* curl_ = nullptr;  // CURL*
+  int requests_sent_ = 0;
+};
+
+// Process-wide curl_global_init (idempotent, thread-safe).
+void EnsureCurlInitialised();
+
+// "reply: HTTP 500 'Error: ...'" with the body cut to 200 bytes and redacted.
+std::string DescribeReply(long status, const std::string& body);
+
+}  // namespace plantshadow

@@ -1,0 +1,81 @@
+// VapixCamera: the PtzCamera driver for Axis cameras over VAPIX (HTTP, Digest).
+//
+// Contract (beyond ptz_camera.h):
+// - MoveAbsolute(): GET ptz.cgi?pan&tilt&zoom&speed (vapix_protocol.h); an
+//   "Error:" body is a kCamera error naming the camera and the step.
+// - WaitUntilIdle(): polls query=position every poll_interval_s. The camera is at
+//   rest when two consecutive readings agree within 1e-6 and the reading matches
+//   the target (pan/tilt within position_tolerance_deg, pan wrapped, zoom within 1
+//   step), or when the reading has not changed for stall_polls polls (a target the
+//   camera clamped; logged). Rest time t_rest = the time of that reading +
+//   settle_delay_s (vibration, exposure pipeline). kTimeout after timeout_s.
+// - GrabFrame(): the newest MJPEG part that ARRIVED at or after t_rest (arrival
+//   later than exposure start, so the rule is conservative only with
+//   settle_delay_s >= the camera's frame latency; a real camera needs about
+//   0.1-0.2 s, the emulator 0). If none arrives within stream_wait_s, or the stream
+//   is down or disabled, a jpg/image.cgi snapshot requested after t_rest is used.
+//   The frame's position is the reading that ended WaitUntilIdle (or a fresh
+//   query when no wait preceded).
+// - clock() is a WallClock; Describe() is "vapix://USER@HOST:PORT".
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "plantshadow/camera/ptz_camera.h"
+#include "plantshadow/camera/vapix/http_client.h"
+#include "plantshadow/camera/vapix/mjpeg_reader.h"
+
+namespace plantshadow {
+
+struct VapixOptions {
+  HttpOptions http;
+  double poll_interval_s = 0.02;
+  double position_tolerance_deg = 0.02;
+  int stall_polls = 10;
+  double settle_delay_s = 0.15;
+  bool use_stream = true;
+  std::string stream_resolution;  // e.g. "1920x1080"; empty: the camera's default
+  double stream_wait_s = 1.0;
+  bool decode_grey = true;        // detection needs grey; decoding only the luma is faster
+  PtzLimits limit_defaults;       // speeds (not in query=limits)
+  Status Check() const;
+};
+
+class VapixCamera final : public PtzCamera {
+ public:
+  // Connects nothing yet: the first request checks the credentials.
+  VapixCamera(std::string host, int port, std::string user, std::string password, VapixOptions options = {});
+  ~VapixCamera() override;
+
+  // Reads limits and position once (checks reachability and credentials), starts the stream.
+  Status Connect();
+
+  Status MoveAbsolute(const PtzPosition& target, double speed) override;
+  Status WaitUntilIdle(double timeout_s) override;
+  Result<PtzPosition> GetPosition() override;
+  Result<PtzLimits> GetLimits() override;
+  Result<Frame> GrabFrame() override;
+  Clock& clock() override { return clock_; }
+  std::string Describe() const override { return name_; }
+
+  // Frames taken from the stream / from snapshots so far (tests, benchmarks).
+  long stream_frames() const { return stream_frames_; }
+  long snapshot_frames() const { return snapshot_frames_; }
+
+ private:
+  Result<Frame> Decode(const std::string& jpeg, const std::string& step);
+  std::string name_;
+  VapixOptions options_;
+  WallClock clock_;
+  HttpClient http_;
+  std::unique_ptr<MjpegReader> reader_;
+  std::optional<PtzPosition> target_;
+  std::optional<PtzPosition> rest_position_;
+  double rest_time_ = 0;
+  long stream_frames_ = 0;
+  long snapshot_frames_ = 0;
+};
+
+}  // namespace plantshadow
