@@ -34,7 +34,7 @@ Eigen::Matrix3d ExpSO3(const Eigen::Vector3d& w) {
   return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
 }
 
-std::string Name(const LandmarkBearing& l) {
+std::string Name(const LandmarkObservation& l) {
   std::string s = "landmark " + l.id;
   if (l.tag_id >= 0) s += " (tag " + std::to_string(l.tag_id) + ")";
   return s;
@@ -245,14 +245,14 @@ SolveOutcome SolveCeres(State& s, const std::vector<Prepared>& prep, const std::
   return out;
 }
 
-Status Validate(const std::vector<LandmarkBearing>& ls, const AdjustedResectionOptions& opt) {
+Status Validate(const std::vector<LandmarkObservation>& ls, const AdjustedResectionOptions& opt) {
   PS_RETURN_IF_ERROR(opt.Check());
   if (ls.size() < 3) {
     return MakeError(ErrorCode::kDegenerate, "resection: need at least 3 landmarks with bearings, got " +
                                                  std::to_string(ls.size()));
   }
   for (size_t i = 0; i < ls.size(); ++i) {
-    const LandmarkBearing& l = ls[i];
+    const LandmarkObservation& l = ls[i];
     const std::string name = Name(l);
     if (!l.position_in_plant.allFinite()) {
       return MakeError(ErrorCode::kInvalidArgument, "resection: " + name + ": surveyed position is not finite");
@@ -379,7 +379,7 @@ std::string AdjustedResection::BriefReport() const {
   return os.str();
 }
 
-Result<AdjustedResection> SolveAdjustedResection(const std::vector<LandmarkBearing>& ls,
+Result<AdjustedResection> SolveAdjustedResection(const std::vector<LandmarkObservation>& ls,
                                                  const AdjustedResectionOptions& opt) {
   PS_RETURN_IF_ERROR(Validate(ls, opt));
   const size_t n = ls.size();

@@ -53,7 +53,7 @@
 
 namespace plantshadow {
 
-struct LandmarkBearing {
+struct LandmarkObservation {
   std::string id;   // for messages, e.g. "L3"
   int tag_id = -1;  // for messages; -1 if none
   Eigen::Vector3d position_in_plant = Eigen::Vector3d::Zero();     // surveyed
@@ -134,7 +134,7 @@ struct AdjustedResection {
   std::string BriefReport() const;
 };
 
-Result<AdjustedResection> SolveAdjustedResection(const std::vector<LandmarkBearing>& landmarks,
+Result<AdjustedResection> SolveAdjustedResection(const std::vector<LandmarkObservation>& landmarks,
                                                  const AdjustedResectionOptions& options = {});
 
 }  // namespace plantshadow

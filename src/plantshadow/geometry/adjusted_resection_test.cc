@@ -33,12 +33,12 @@ Scene MakeScene(int n, unsigned seed) {
 }
 
 // Observations: bearings to the truth with pan/tilt noise, surveys with survey noise.
-std::vector<LandmarkBearing> Observe(const Scene& s, double sigma_angle, double sigma_survey, std::mt19937* rng) {
+std::vector<LandmarkObservation> Observe(const Scene& s, double sigma_angle, double sigma_survey, std::mt19937* rng) {
   std::normal_distribution<double> g(0.0, 1.0);
-  std::vector<LandmarkBearing> out;
+  std::vector<LandmarkObservation> out;
   const Rigid3d camera_from_plant = Inverse(s.plant_from_camera);
   for (size_t i = 0; i < s.truth.size(); ++i) {
-    LandmarkBearing l;
+    LandmarkObservation l;
     l.id = "L" + std::to_string(i + 1);
     l.tag_id = static_cast<int>(100 + i);
     PanTilt pt = PanTiltFromBearing(camera_from_plant * s.truth[i]);
@@ -183,7 +183,7 @@ TEST(AdjustedResection, BumpedLandmarkIsRejectedAndPoseStaysAccurate) {
 TEST(AdjustedResection, DegenerateAndBadInputGiveTypedErrorsNamingTheLandmark) {
   const Scene s = MakeScene(5, 1);
   const auto good = Observe(s, 0.0, 0.0, nullptr);
-  auto expect_error = [](std::vector<LandmarkBearing> obs, ErrorCode code, const std::string& needle) {
+  auto expect_error = [](std::vector<LandmarkObservation> obs, ErrorCode code, const std::string& needle) {
     const auto res = SolveAdjustedResection(obs);
     ASSERT_FALSE(res.ok()) << needle;
     EXPECT_EQ(res.error().code, code) << res.error().ToString();
