@@ -1,0 +1,166 @@
+#include "plantshadow/camera/sim/scene.h"
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <memory>
+
+#include "plantshadow/vision/tag_family.h"
+#include "plantshadow/vision/tag_geometry.h"
+#include "plantshadow/vision/tag_image.h"
+
+namespace plantshadow {
+
+namespace {
+
+// A stable grey level in [lo, hi] from a string (FNV-1a).
+float GreyFromName(const std::string& name, float lo, float hi) {
+  std::uint32_t h = 2166136261u;
+  for (const char c : name) h = (h ^ static_cast<unsigned char>(c)) * 16777619u;
+  return lo + (hi - lo) * static_cast<float>(h % 1024u) / 1023.0f;
+}
+
+bool InsideHall(const Hall& hall, const Eigen::Vector3d& x) {
+  return x.x() > 0.0 && x.x() < hall.length && x.y() > 0.0 && x.y() < hall.width && x.z() > 0.0 &&
+         x.z() < hall.height;
+}
+
+}  // namespace
+
+std::array<Eigen::Vector3d, 4> SceneTag::QuadCornersInTag() const {
+  return plantshadow::QuadCornersInTag(quad_edge);  // vision/tag_geometry.h: the detector's order
+}
+
+double IntersectBox(const SceneBox& box, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                    double t_min) {
+  const Eigen::Matrix3d r_t = box.plant_from_box.RotationMatrix().transpose();
+  const Eigen::Vector3d o = r_t * (origin - box.plant_from_box.translation);
+  const Eigen::Vector3d d = r_t * direction;
+  double t0 = -std::numeric_limits<double>::infinity();
+  double t1 = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(d[i]) < 1e-15) {
+      if (std::abs(o[i]) > box.half_size[i]) return std::numeric_limits<double>::infinity();
+      continue;
+    }
+    double a = (-box.half_size[i] - o[i]) / d[i];
+    double b = (box.half_size[i] - o[i]) / d[i];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+  }
+  if (t0 > t1) return std::numeric_limits<double>::infinity();
+  if (t0 >= t_min) return t0;
+  if (t1 >= t_min) return t1;
+  return std::numeric_limits<double>::infinity();
+}
+
+Result<Scene> BuildScene(const Plant& plant) {
+  const std::string where = plant.source_path.empty() ? plant.name : plant.source_path;
+  if (!plant.simulation) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     where + ": the virtual camera needs a 'simulation' section (true camera and facility poses)");
+  }
+  const SimulationSpec& sim = *plant.simulation;
+  Scene scene;
+  scene.hall = plant.hall;
+  scene.plant_from_camera = sim.plant_from_camera;
+  if (!(plant.hall.length > 0.0 && plant.hall.width > 0.0 && plant.hall.height > 0.0)) {
+    return MakeError(ErrorCode::kInvalidArgument, where + ": hall length, width and height must be > 0 metres");
+  }
+  if (!InsideHall(plant.hall, sim.plant_from_camera.translation)) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     where + ": simulation.camera: the true camera position must lie inside the hall");
+  }
+
+  Result<TagFamily> family = TagFamily::Create(plant.markers.family);
+  if (!family.ok()) return family.error().WithContext(where + ": markers.family");
+  const TagFamilyLayout& layout = family->layout();
+  const double quad_edge = plant.markers.QuadEdge();
+  if (!(quad_edge > 0.0)) {
+    return MakeError(ErrorCode::kInvalidArgument, where + ": markers.size must be > 0 metres");
+  }
+  std::map<int, cv::Mat> bitmaps;
+  auto add_tag = [&](int tag_id, bool is_landmark, const std::string& owner, const Rigid3d& plant_from_tag) -> Status {
+    if (tag_id < 0 || tag_id >= layout.num_codes) {
+      return MakeError(ErrorCode::kInvalidArgument, where + ": " + (is_landmark ? "landmark '" : "facility '") +
+                                                        owner + "': tag_id " + std::to_string(tag_id) +
+                                                        " is outside " + layout.name + " (0.." +
+                                                        std::to_string(layout.num_codes - 1) + ")");
+    }
+    auto it = bitmaps.find(tag_id);
+    if (it == bitmaps.end()) {
+      Result<cv::Mat> image = RenderTagImage(*family, tag_id);
+      if (!image.ok()) return image.error();
+      it = bitmaps.emplace(tag_id, *image).first;
+    }
+    SceneTag tag;
+    tag.tag_id = tag_id;
+    tag.is_landmark = is_landmark;
+    tag.owner = owner;
+    tag.plant_from_tag = plant_from_tag;
+    tag.quad_edge = quad_edge;
+    tag.total_width = layout.total_width;
+    tag.width_at_border = layout.width_at_border;
+    tag.cell = quad_edge / layout.width_at_border;
+    tag.outer_edge = tag.cell * layout.total_width;
+    tag.bitmap = it->second;
+    scene.tags.push_back(std::move(tag));
+    return Status::Ok();
+  };
+
+  for (const Facility& f : plant.facilities) {
+    const auto pose = sim.plant_from_facility.find(f.id);
+    if (pose == sim.plant_from_facility.end()) {
+      return MakeError(ErrorCode::kInvalidArgument,
+                       where + ": simulation.plant_from_facility has no true pose for facility '" + f.id + "'");
+    }
+    const PlanarPose& plant_from_facility = pose->second;
+    if (!(f.shape.size.array() > 0.0).all()) {
+      return MakeError(ErrorCode::kInvalidArgument,
+                       where + ": facility '" + f.id + "': shape size must be > 0 metres on every axis");
+    }
+    if (f.shape.kind == Shape::Kind::kModel) {
+      scene.notes.push_back("facility '" + f.id + "': model '" + f.shape.model_path +
+                            "' rendered as a box of its bounding size");
+    }
+    SceneBox box;
+    box.owner = f.id;
+    box.half_size = 0.5 * f.shape.size;
+    const Rigid3d plant_from_f = plant_from_facility.ToRigid();
+    const Eigen::Vector3d centre_in_f = f.shape.origin + Eigen::Vector3d(0.0, 0.0, 0.5 * f.shape.size.z());
+    box.plant_from_box = Rigid3d(plant_from_f.rotation, plant_from_f * centre_in_f);
+    box.albedo = GreyFromName(f.id, 70.0f, 170.0f);
+    scene.boxes.push_back(box);
+    if (f.tag_id >= 0) {
+      const PlanarPose plant_from_marker = plant_from_facility * f.facility_from_marker;
+      PS_RETURN_IF_ERROR(add_tag(f.tag_id, false, f.id, plant_from_marker.ToRigid()));
+    }
+  }
+  for (const Column& c : plant.hall.columns) {
+    if (!(c.size.array() > 0.0).all()) {
+      return MakeError(ErrorCode::kInvalidArgument, where + ": column '" + c.id + "': size must be > 0 metres");
+    }
+    SceneBox box;
+    box.owner = c.id;
+    box.half_size = Eigen::Vector3d(0.5 * c.size.x(), 0.5 * c.size.y(), 0.5 * plant.hall.height);
+    box.plant_from_box = Rigid3d(Eigen::Matrix3d::Identity(),
+                                 Eigen::Vector3d(c.centre.x(), c.centre.y(), 0.5 * plant.hall.height));
+    box.albedo = 185.0f;
+    scene.boxes.push_back(box);
+  }
+  for (const Landmark& l : plant.landmarks) {
+    const auto bumped = sim.landmark_true_position.find(l.id);
+    const Eigen::Vector3d position = bumped != sim.landmark_true_position.end() ? bumped->second : l.position;
+    const Eigen::Matrix3d r = l.plant_from_tag_rotation;
+    if (!((r.transpose() * r - Eigen::Matrix3d::Identity()).norm() < 1e-6 && r.determinant() > 0.0)) {
+      return MakeError(ErrorCode::kInvalidArgument,
+                       where + ": landmark '" + l.id + "': plant_from_tag_rotation is not a rotation matrix");
+    }
+    PS_RETURN_IF_ERROR(add_tag(l.tag_id, true, l.id, Rigid3d(r, position)));
+  }
+  return scene;
+}
+
+}  // namespace plantshadow
