@@ -82,8 +82,13 @@ Result<HttpResponse> HttpClient::Post(const std::string& step, const std::string
   return Perform(step, base_url_ + path, &body, content_type);
 }
 
+Result<HttpResponse> HttpClient::PostSoap(const std::string& step, const std::string& url, const std::string& body,
+                                          const std::string& content_type) {
+  return Perform(step, url, &body, content_type, true);
+}
+
 Result<HttpResponse> HttpClient::Perform(const std::string& step, const std::string& url, const std::string* body,
-                                         const std::string& content_type) {
+                                         const std::string& content_type, bool return_client_errors) {
   std::lock_guard<std::mutex> lock(mutex_);
   CURL* curl = static_cast<CURL*>(curl_);
   const std::string where = "camera " + camera_name_ + ": " + step;
@@ -148,7 +153,7 @@ Result<HttpResponse> HttpClient::Perform(const std::string& step, const std::str
                                              " or the credentials file); reply: " +
                                              DescribeReply(response.status, response.body));
     }
-    if (response.status >= 400) {
+    if (response.status >= 400 && !return_client_errors) {
       return MakeError(ErrorCode::kCamera, where + ": the camera refused the request; reply: " +
                                                DescribeReply(response.status, response.body));
     }

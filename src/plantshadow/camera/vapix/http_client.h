@@ -55,6 +55,10 @@ class HttpClient {
                             const std::string& content_type);
   // Get of an absolute URL (ONVIF snapshot URIs); same credentials and rules.
   Result<HttpResponse> GetUrl(const std::string& step, const std::string& url);
+  // Post to an absolute URL (SOAP). HTTP 4xx other than 401 are returned as
+  // responses (a SOAP fault travels with 400), not turned into errors.
+  Result<HttpResponse> PostSoap(const std::string& step, const std::string& url, const std::string& body,
+                                const std::string& content_type);
 
   const std::string& camera_name() const { return camera_name_; }
   const std::string& base_url() const { return base_url_; }
@@ -67,7 +71,7 @@ class HttpClient {
 
  private:
   Result<HttpResponse> Perform(const std::string& step, const std::string& url, const std::string* body,
-                               const std::string& content_type);
+                               const std::string& content_type, bool return_client_errors = false);
   std::string camera_name_;
   std::string base_url_;
   std::string user_;

@@ -1,0 +1,157 @@
+#include "plantshadow/camera/onvif/onvif_soap.h"
+
+#include <cstring>
+
+namespace plantshadow {
+
+std::string XmlEscape(const std::string& text) {
+  std::string o;
+  for (char c : text) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      case '\'': o += "&apos;"; break;
+      default: o.push_back(c);
+    }
+  }
+  return o;
+}
+
+std::string SoapEnvelope(const std::string& header_xml, const std::string& body_xml) {
+  return std::string("<?xml version=\"1.0\" encoding=\"UTF-8\"?>") +
+         "<s:Envelope xmlns:s=\"http://www.w3.org/2003/05/soap-envelope\" "
+         "xmlns:tds=\"http://www.onvif.org/ver10/device/wsdl\" "
+         "xmlns:trt=\"http://www.onvif.org/ver10/media/wsdl\" "
+         "xmlns:tptz=\"http://www.onvif.org/ver20/ptz/wsdl\" "
+         "xmlns:tt=\"http://www.onvif.org/ver10/schema\">" +
+         (header_xml.empty() ? std::string() : "<s:Header>" + header_xml + "</s:Header>") + "<s:Body>" + body_xml +
+         "</s:Body></s:Envelope>";
+}
+
+const char* LocalName(const char* qualified) {
+  const char* colon = std::strrchr(qualified, ':');
+  return colon ? colon + 1 : qualified;
+}
+
+pugi::xml_node Child(pugi::xml_node node, const char* local) {
+  for (pugi::xml_node c = node.first_child(); c; c = c.next_sibling()) {
+    if (c.type() == pugi::node_element && std::strcmp(LocalName(c.name()), local) == 0) return c;
+  }
+  return {};
+}
+
+pugi::xml_node Descendant(pugi::xml_node node, const char* local) {
+  return node.find_node([local](pugi::xml_node n) {
+    return n.type() == pugi::node_element && std::strcmp(LocalName(n.name()), local) == 0;
+  });
+}
+
+std::vector<pugi::xml_node> Descendants(pugi::xml_node node, const char* local) {
+  std::vector<pugi::xml_node> out;
+  struct Walker : pugi::xml_tree_walker {
+    const char* local = nullptr;
+    std::vector<pugi::xml_node>* out = nullptr;
+    bool for_each(pugi::xml_node& n) override {
+      if (n.type() == pugi::node_element && std::strcmp(LocalName(n.name()), local) == 0) out->push_back(n);
+      return true;
+    }
+  } walker;
+  walker.local = local;
+  walker.out = &out;
+  node.traverse(walker);
+  return out;
+}
+
+pugi::xml_node SoapBody(const pugi::xml_document& doc) {
+  return Child(Child(doc, "Envelope"), "Body");
+}
+
+Result<std::shared_ptr<pugi::xml_document>> ParseSoapReply(const std::string& body, const std::string& what) {
+  auto doc = std::make_shared<pugi::xml_document>();
+  const pugi::xml_parse_result parsed = doc->load_buffer(body.data(), body.size());
+  if (!parsed) {
+    return MakeError(ErrorCode::kProtocol, what + ": the reply is not XML (" + parsed.description() + " at byte " +
+                                               std::to_string(parsed.offset) + ")");
+  }
+  const pugi::xml_node soap_body = SoapBody(*doc);
+  if (!soap_body) return MakeError(ErrorCode::kProtocol, what + ": the reply is not a SOAP envelope with a Body");
+  if (const pugi::xml_node fault = Child(soap_body, "Fault")) {
+    std::string reason = Descendant(Child(fault, "Reason"), "Text").text().as_string();
+    std::string codes;
+    for (pugi::xml_node v : Descendants(Child(fault, "Code"), "Value")) {
+      codes += (codes.empty() ? "" : " / ") + std::string(v.text().as_string());
+    }
+    const bool auth = codes.find("NotAuthorized") != std::string::npos;
+    return MakeError(auth ? ErrorCode::kAuth : ErrorCode::kCamera,
+                     what + ": SOAP fault " + codes + (reason.empty() ? "" : " '" + reason + "'"));
+  }
+  return doc;
+}
+
+namespace {
+
+OnvifRange Range(pugi::xml_node range) {
+  return OnvifRange{Child(range, "Min").text().as_double(), Child(range, "Max").text().as_double()};
+}
+
+}  // namespace
+
+Result<OnvifPtzOptions> ParsePtzConfigurationOptions(const pugi::xml_document& doc) {
+  const pugi::xml_node spaces = Descendant(SoapBody(doc), "Spaces");
+  if (!spaces) {
+    return MakeError(ErrorCode::kProtocol, "GetConfigurationOptions: the reply has no PTZConfigurationOptions/Spaces");
+  }
+  OnvifPtzOptions options;
+  for (pugi::xml_node c = spaces.first_child(); c; c = c.next_sibling()) {
+    const char* name = LocalName(c.name());
+    if (std::strcmp(name, "AbsolutePanTiltPositionSpace") == 0) {
+      options.pan_tilt_spaces.push_back(
+          {Child(c, "URI").text().as_string(), Range(Child(c, "XRange")), Range(Child(c, "YRange"))});
+    } else if (std::strcmp(name, "AbsoluteZoomPositionSpace") == 0) {
+      options.zoom_spaces.push_back({Child(c, "URI").text().as_string(), Range(Child(c, "XRange")), {}});
+    }
+  }
+  return options;
+}
+
+Result<std::vector<OnvifProfile>> ParseProfiles(const pugi::xml_document& doc) {
+  std::vector<OnvifProfile> out;
+  for (pugi::xml_node p : Descendants(SoapBody(doc), "Profiles")) {
+    OnvifProfile profile;
+    profile.token = p.attribute("token").as_string();
+    if (const pugi::xml_node ptz = Child(p, "PTZConfiguration")) {
+      profile.ptz_configuration_token = ptz.attribute("token").as_string();
+    }
+    if (profile.token.empty()) return MakeError(ErrorCode::kProtocol, "GetProfiles: a profile has no token attribute");
+    out.push_back(profile);
+  }
+  if (out.empty()) return MakeError(ErrorCode::kProtocol, "GetProfiles: the camera lists no media profile");
+  return out;
+}
+
+Result<OnvifStatus> ParsePtzStatus(const pugi::xml_document& doc) {
+  const pugi::xml_node status = Descendant(SoapBody(doc), "PTZStatus");
+  if (!status) return MakeError(ErrorCode::kProtocol, "GetStatus: the reply has no PTZStatus");
+  OnvifStatus out;
+  const pugi::xml_node position = Child(status, "Position");
+  const pugi::xml_node pan_tilt = Child(position, "PanTilt");
+  const pugi::xml_node zoom = Child(position, "Zoom");
+  if (!pan_tilt || !pan_tilt.attribute("x") || !pan_tilt.attribute("y") || !zoom || !zoom.attribute("x")) {
+    return MakeError(ErrorCode::kProtocol, "GetStatus: PTZStatus/Position needs PanTilt x, y and Zoom x");
+  }
+  out.pan_tilt_x = pan_tilt.attribute("x").as_double();
+  out.pan_tilt_y = pan_tilt.attribute("y").as_double();
+  out.zoom_x = zoom.attribute("x").as_double();
+  out.pan_tilt_space = pan_tilt.attribute("space").as_string();
+  out.zoom_space = zoom.attribute("space").as_string();
+  const pugi::xml_node move = Child(status, "MoveStatus");
+  const std::string pt = Child(move, "PanTilt").text().as_string();
+  const std::string z = Child(move, "Zoom").text().as_string();
+  out.move_status = "PanTilt=" + (pt.empty() ? std::string("?") : pt) + " Zoom=" + (z.empty() ? std::string("?") : z);
+  out.idle = (pt.empty() || pt == "IDLE") && (z.empty() || z == "IDLE");
+  return out;
+}
+
+}  // namespace plantshadow

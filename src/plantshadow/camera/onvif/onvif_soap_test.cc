@@ -1,0 +1,83 @@
+#include "plantshadow/camera/onvif/onvif_soap.h"
+
+#include <gtest/gtest.h>
+
+namespace plantshadow {
+namespace {
+
+std::string Wrap(const std::string& body) {
+  return "<?xml version=\"1.0\"?><env:Envelope xmlns:env=\"http://www.w3.org/2003/05/soap-envelope\" "
+         "xmlns:tt=\"http://www.onvif.org/ver10/schema\" xmlns:tptz=\"http://www.onvif.org/ver20/ptz/wsdl\" "
+         "xmlns:trt=\"http://www.onvif.org/ver10/media/wsdl\"><env:Body>" +
+         body + "</env:Body></env:Envelope>";
+}
+
+TEST(OnvifSoap, FaultsAreTypedAuthOrCamera) {
+  const std::string auth = Wrap(
+      "<env:Fault><env:Code><env:Value>env:Sender</env:Value><env:Subcode><env:Value>ter:NotAuthorized</env:Value>"
+      "</env:Subcode></env:Code><env:Reason><env:Text xml:lang=\"en\">Sender not authorized</env:Text></env:Reason>"
+      "</env:Fault>");
+  auto r = ParseSoapReply(auth, "GetProfiles");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::kAuth);
+  EXPECT_NE(r.error().message.find("Sender not authorized"), std::string::npos);
+  auto other = ParseSoapReply(Wrap("<env:Fault><env:Code><env:Value>env:Receiver</env:Value></env:Code></env:Fault>"),
+                              "AbsoluteMove");
+  ASSERT_FALSE(other.ok());
+  EXPECT_EQ(other.error().code, ErrorCode::kCamera);
+  EXPECT_EQ(ParseSoapReply("<html>", "x").error().code, ErrorCode::kProtocol);
+  EXPECT_EQ(ParseSoapReply("<a/>", "x").error().code, ErrorCode::kProtocol);
+}
+
+TEST(OnvifSoap, ReadsProfilesOptionsAndStatusWithAnyPrefix) {
+  auto profiles = ParseSoapReply(
+      Wrap("<trt:GetProfilesResponse><trt:Profiles token=\"p0\"><tt:Name>a</tt:Name></trt:Profiles>"
+           "<trt:Profiles token=\"p1\"><tt:PTZConfiguration token=\"ptz1\"/></trt:Profiles>"
+           "</trt:GetProfilesResponse>"),
+      "GetProfiles");
+  ASSERT_TRUE(profiles.ok());
+  auto list = ParseProfiles(**profiles);
+  ASSERT_TRUE(list.ok());
+  ASSERT_EQ(list->size(), 2u);
+  EXPECT_EQ((*list)[1].token, "p1");
+  EXPECT_EQ((*list)[1].ptz_configuration_token, "ptz1");
+  EXPECT_TRUE((*list)[0].ptz_configuration_token.empty());
+
+  auto options = ParseSoapReply(
+      Wrap("<tptz:GetConfigurationOptionsResponse><tptz:PTZConfigurationOptions><tt:Spaces>"
+           "<tt:AbsolutePanTiltPositionSpace><tt:URI>" + std::string(kPanTiltGenericSpace) +
+           "</tt:URI><tt:XRange><tt:Min>-1</tt:Min><tt:Max>1</tt:Max></tt:XRange>"
+           "<tt:YRange><tt:Min>-1</tt:Min><tt:Max>1</tt:Max></tt:YRange></tt:AbsolutePanTiltPositionSpace>"
+           "<tt:AbsoluteZoomPositionSpace><tt:URI>" + kZoomGenericSpace +
+           "</tt:URI><tt:XRange><tt:Min>0</tt:Min><tt:Max>1</tt:Max></tt:XRange></tt:AbsoluteZoomPositionSpace>"
+           "</tt:Spaces></tptz:PTZConfigurationOptions></tptz:GetConfigurationOptionsResponse>"),
+      "GetConfigurationOptions");
+  ASSERT_TRUE(options.ok());
+  auto parsed = ParsePtzConfigurationOptions(**options);
+  ASSERT_TRUE(parsed.ok());
+  ASSERT_EQ(parsed->pan_tilt_spaces.size(), 1u);
+  EXPECT_EQ(parsed->pan_tilt_spaces[0].uri, kPanTiltGenericSpace);
+  EXPECT_DOUBLE_EQ(parsed->pan_tilt_spaces[0].y.min, -1);
+  ASSERT_EQ(parsed->zoom_spaces.size(), 1u);
+  EXPECT_DOUBLE_EQ(parsed->zoom_spaces[0].x.max, 1);
+
+  auto status = ParseSoapReply(
+      Wrap("<tptz:GetStatusResponse><tptz:PTZStatus><tt:Position><tt:PanTilt x=\"12.5\" y=\"-30\" space=\"" +
+           std::string(kPanTiltSphericalDegrees) +
+           "\"/><tt:Zoom x=\"0.25\"/></tt:Position><tt:MoveStatus><tt:PanTilt>MOVING</tt:PanTilt>"
+           "<tt:Zoom>IDLE</tt:Zoom></tt:MoveStatus></tptz:PTZStatus></tptz:GetStatusResponse>"),
+      "GetStatus");
+  ASSERT_TRUE(status.ok());
+  auto s = ParsePtzStatus(**status);
+  ASSERT_TRUE(s.ok());
+  EXPECT_DOUBLE_EQ(s->pan_tilt_x, 12.5);
+  EXPECT_DOUBLE_EQ(s->pan_tilt_y, -30);
+  EXPECT_DOUBLE_EQ(s->zoom_x, 0.25);
+  EXPECT_FALSE(s->idle);
+  EXPECT_EQ(s->pan_tilt_space, kPanTiltSphericalDegrees);
+  auto missing = ParseSoapReply(Wrap("<tptz:GetStatusResponse><tptz:PTZStatus/></tptz:GetStatusResponse>"), "x");
+  EXPECT_EQ(ParsePtzStatus(**missing).error().code, ErrorCode::kProtocol);
+}
+
+}  // namespace
+}  // namespace plantshadow
