@@ -1,0 +1,190 @@
+#include "plantshadow/vision/apriltag_detector.h"
+
+#include <apriltag/apriltag.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <mutex>
+#include <set>
+#include <utility>
+
+#include <Eigen/Geometry>
+#include <opencv2/imgproc.hpp>
+
+#include "plantshadow/vision/edge_refinement.h"
+#include "plantshadow/vision/synthetic_tag.h"
+#include "plantshadow/vision/tag_family.h"
+
+namespace plantshadow {
+namespace {
+
+// libapriltag puts pixel centres at +0.5; ours are at integers.
+constexpr double kPixelCentreShift = -0.5;
+
+}  // namespace
+
+Status AprilTagDetectorOptions::Check() const {
+  if (families.empty()) return MakeError(ErrorCode::kInvalidArgument, "detector options: no tag family given");
+  std::set<std::string> seen;
+  for (const auto& name : families) {
+    if (!seen.insert(name).second) {
+      return MakeError(ErrorCode::kInvalidArgument, "detector options: family '" + name + "' given twice");
+    }
+    auto layout = GetTagFamilyLayout(name);
+    if (!layout.ok()) return layout.error().WithContext("detector options");
+    if (error_bits < 0 || error_bits > 3 || 2 * error_bits >= layout->min_hamming) {
+      return MakeError(ErrorCode::kInvalidArgument,
+                       "detector options: error_bits = " + std::to_string(error_bits) + " for family " + name +
+                           " (expected 0..3 and at most " + std::to_string((layout->min_hamming - 1) / 2) +
+                           ", half its minimum Hamming distance " + std::to_string(layout->min_hamming) + ")");
+    }
+  }
+  if (!(quad_decimate >= 1.0) || !std::isfinite(quad_decimate)) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "detector options: quad_decimate = " + std::to_string(quad_decimate) + " (expected >= 1)");
+  }
+  if (!std::isfinite(quad_sigma) || std::abs(quad_sigma) > 20.0) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "detector options: quad_sigma = " + std::to_string(quad_sigma) + " (expected -20..20 pixels)");
+  }
+  if (nthreads < 1 || nthreads > 256) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "detector options: nthreads = " + std::to_string(nthreads) + " (expected 1..256)");
+  }
+  if (!(decode_sharpening >= 0.0) || !std::isfinite(decode_sharpening)) {
+    return MakeError(ErrorCode::kInvalidArgument, "detector options: decode_sharpening = " +
+                                                      std::to_string(decode_sharpening) + " (expected >= 0)");
+  }
+  if (!(min_decision_margin >= 0.0) || !std::isfinite(min_decision_margin)) {
+    return MakeError(ErrorCode::kInvalidArgument, "detector options: min_decision_margin = " +
+                                                      std::to_string(min_decision_margin) + " (expected >= 0)");
+  }
+  return Status::Ok();
+}
+
+struct AprilTagDetector::Impl {
+  AprilTagDetectorOptions options;
+  std::vector<TagFamily> families;  // must outlive `detector`
+  apriltag_detector_t* detector = nullptr;
+  std::mutex mutex;
+
+  ~Impl() {
+    // Destroying the detector frees the families' decode tables (fam->impl);
+    // the families themselves go afterwards.
+    if (detector != nullptr) apriltag_detector_destroy(detector);
+  }
+};
+
+AprilTagDetector::AprilTagDetector(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+AprilTagDetector::AprilTagDetector(AprilTagDetector&&) noexcept = default;
+AprilTagDetector& AprilTagDetector::operator=(AprilTagDetector&&) noexcept = default;
+AprilTagDetector::~AprilTagDetector() = default;
+
+const AprilTagDetectorOptions& AprilTagDetector::options() const {
+  PS_CHECK(impl_ != nullptr, "AprilTagDetector used after move");
+  return impl_->options;
+}
+
+Result<AprilTagDetector> AprilTagDetector::Create(const AprilTagDetectorOptions& options) {
+  PS_RETURN_IF_ERROR(options.Check());
+  auto impl = std::make_unique<Impl>();
+  impl->options = options;
+  for (const auto& name : options.families) {
+    auto family = TagFamily::Create(name);
+    if (!family.ok()) return family.error();
+    impl->families.push_back(std::move(family).value());
+  }
+  impl->detector = apriltag_detector_create();
+  if (impl->detector == nullptr) return MakeError(ErrorCode::kInternal, "libapriltag could not create a detector");
+  apriltag_detector_t* td = impl->detector;
+  td->quad_decimate = static_cast<float>(options.quad_decimate);
+  td->quad_sigma = static_cast<float>(options.quad_sigma);
+  td->nthreads = options.nthreads;
+  td->refine_edges = options.refine_edges;
+  td->decode_sharpening = options.decode_sharpening;
+  td->debug = false;
+  for (auto& family : impl->families) {
+    errno = 0;
+    apriltag_detector_add_family_bits(td, family.native(), options.error_bits);
+    if (family.native()->impl == nullptr) {
+      // libapriltag leaves impl unset when calloc of the decode table fails.
+      return MakeError(ErrorCode::kInternal, "out of memory building the decode table of family " +
+                                                 family.layout().name + " with " +
+                                                 std::to_string(options.error_bits) +
+                                                 " error bits; use fewer error bits");
+    }
+  }
+  return AprilTagDetector(std::move(impl));
+}
+
+Result<std::vector<TagDetection>> AprilTagDetector::Detect(const cv::Mat& image) const {
+  PS_CHECK(impl_ != nullptr, "AprilTagDetector used after move");
+  if (image.empty()) return MakeError(ErrorCode::kInvalidArgument, "AprilTag detection: empty image");
+  if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "AprilTag detection: image type " + cv::typeToString(image.type()) +
+                         " (expected 8-bit grey CV_8UC1 or BGR CV_8UC3)");
+  }
+  cv::Mat grey;
+  if (image.channels() == 3) {
+    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  } else {
+    grey = image;
+  }
+  // libapriltag reads, never writes, the input image; its API is not const-correct.
+  image_u8_t im{grey.cols, grey.rows, static_cast<int32_t>(grey.step[0]), const_cast<uint8_t*>(grey.ptr<uint8_t>(0))};
+
+  std::vector<TagDetection> out;
+  {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    errno = 0;
+    zarray_t* detections = apriltag_detector_detect(impl_->detector, &im);
+    if (detections == nullptr) {
+      return MakeError(ErrorCode::kInternal, "libapriltag detection failed (errno " + std::to_string(errno) + ")");
+    }
+    out.reserve(static_cast<size_t>(zarray_size(detections)));
+    Eigen::Matrix3d shift = Eigen::Matrix3d::Identity();
+    shift(0, 2) = kPixelCentreShift;
+    shift(1, 2) = kPixelCentreShift;
+    for (int i = 0; i < zarray_size(detections); ++i) {
+      apriltag_detection_t* det = nullptr;
+      zarray_get(detections, i, &det);
+      if (det->decision_margin < impl_->options.min_decision_margin) continue;
+      TagDetection d;
+      d.id = det->id;
+      d.family = det->family->name;
+      d.hamming = det->hamming;
+      d.decision_margin = det->decision_margin;
+      d.centre = Eigen::Vector2d(det->c[0], det->c[1]) + Eigen::Vector2d::Constant(kPixelCentreShift);
+      for (int k = 0; k < 4; ++k) {
+        d.corners[static_cast<size_t>(k)] =
+            Eigen::Vector2d(det->p[k][0], det->p[k][1]) + Eigen::Vector2d::Constant(kPixelCentreShift);
+      }
+      Eigen::Matrix3d h;
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) h(r, c) = MATD_EL(det->H, r, c);
+      }
+      h = shift * h;
+      d.homography = h / h(2, 2);
+      if (impl_->options.subpixel_edges &&
+          RefineQuadEdges(grey, det->family->width_at_border, d.corners)) {
+        Eigen::Matrix<double, 2, 4> ideal, refined;
+        ideal << -1, 1, 1, -1, 1, 1, -1, -1;
+        for (int k = 0; k < 4; ++k) refined.col(k) = d.corners[static_cast<size_t>(k)];
+        d.homography = HomographyFromFourPoints(ideal, refined);
+        d.centre = (d.homography * Eigen::Vector3d(0, 0, 1)).hnormalized();
+      }
+      out.push_back(std::move(d));
+    }
+    apriltag_detections_destroy(detections);
+  }
+  std::sort(out.begin(), out.end(), [](const TagDetection& a, const TagDetection& b) {
+    if (a.family != b.family) return a.family < b.family;
+    if (a.id != b.id) return a.id < b.id;
+    return a.centre.x() < b.centre.x();
+  });
+  return out;
+}
+
+}  // namespace plantshadow

@@ -1,0 +1,108 @@
+// AprilTagDetector: one thin RAII wrapper over libapriltag 3.3 (AprilRobotics;
+// Olson, ICRA 2011; Wang & Olson, IROS 2016; Krogius et al., IROS 2019).
+//
+// Contract:
+// - Detect(image) finds the tags of the configured families in an 8-bit grey
+//   (CV_8UC1) or BGR (CV_8UC3) image; BGR is converted with cv::cvtColor
+//   (BGR2GRAY), so a grey image and its BGR copy give identical detections.
+//   Other types or an empty image are a kInvalidArgument error.
+// - Pixel convention: integer pixel centres (pixel (0,0) covers [-0.5, 0.5)^2),
+//   as in geometry/bearing.h (cx = 959.5 for a 1920-wide centred principal
+//   point). libapriltag itself puts pixel centres at +0.5 (its edge fit adds
+//   0.5 to pixel indices, so pixel (0,0) covers [0, 1)^2); the wrapper
+//   subtracts 0.5 from every corner and centre and folds the shift into H.
+//   (Measured in apriltag_detector_test: without the shift the corners are
+//   0.5 px off the rendered truth.)
+// - Corner order (libapriltag's, counter-clockwise on screen): in the tag frame
+//   T of plant/plant.h (+x right, +y up of the printed tag read upright, +z out
+//   of the face), with e = quad edge (vision/tag_geometry.h):
+//     corners[0] = (-e/2, -e/2)  bottom-left
+//     corners[1] = (+e/2, -e/2)  bottom-right
+//     corners[2] = (+e/2, +e/2)  top-right
+//     corners[3] = (-e/2, +e/2)  top-left
+//   i.e. counter-clockwise about T's +z.
+// - homography H (libapriltag's): pixel ~ H * (a, b, 1)^T maps the ideal quad
+//   square with corners (a, b) = (+-1, +-1) to pixels, corners[i] = H(a_i, b_i)
+//   with (a_i, b_i) = (-1,+1), (+1,+1), (+1,-1), (-1,-1). Its b axis points DOWN
+//   the printed tag (along the bitmap's rows): (a, b) = (2 x / e, -2 y / e) for a
+//   point (x, y) of the tag frame T. H is normalised to H(2,2) = 1.
+// - With subpixel_edges (default) the corners are refined by our own edge fit
+//   and H is recomputed through the four refined corners (same orientation).
+// - Detections are sorted by (family, id, then x of the centre); a tag seen
+//   twice is reported twice.
+// - Threads: libapriltag's detector is not reentrant. Detect() holds a mutex,
+//   so calls from several threads are safe but run one at a time; inside one
+//   call libapriltag uses `nthreads` worker threads. Create one detector per
+//   process and reuse it: building the decode tables is the expensive part
+//   (tagStandard52h13: 1 error bit about 0.4 s and 141 MB; 2 bits 6.2 GB and
+//   26 s, which is why error_bits defaults to 1; see docs/DESIGN facts).
+// - Movable, not copyable.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "plantshadow/core/error.h"
+
+namespace plantshadow {
+
+struct AprilTagDetectorOptions {
+  std::vector<std::string> families = {"tagStandard52h13"};
+  // Bit errors corrected per code (libapriltag's bits_corrected), 0..3 and at
+  // most (min_hamming - 1) / 2 of every family. Memory grows steeply with it.
+  int error_bits = 1;
+  // Quad search on an image decimated by this factor (>= 1); edges are refined
+  // on the full image when refine_edges is set.
+  double quad_decimate = 2.0;
+  // Gaussian blur sigma (pixels) of the quad-search image; negative sharpens, 0 off.
+  double quad_sigma = 0.0;
+  int nthreads = 2;
+  bool refine_edges = true;
+  double decode_sharpening = 0.25;
+  // Detections with a smaller decision margin are dropped (0 keeps all).
+  double min_decision_margin = 0.0;
+  // Our own sub-pixel edge fit after libapriltag's (vision/edge_refinement.h):
+  // corners, centre and homography then come from the refined edge lines.
+  // libapriltag's own refinement samples at integer pixels and leaves up to
+  // ~0.3 px of error; with this on, the test suite measures < 0.1 px.
+  bool subpixel_edges = true;
+
+  Status Check() const;
+};
+
+struct TagDetection {
+  int id = -1;
+  std::string family;
+  int hamming = 0;               // bit errors corrected
+  double decision_margin = 0.0;  // libapriltag's decode confidence, grey levels
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // pixels, H(0, 0)
+  std::array<Eigen::Vector2d, 4> corners{};         // pixels, order above
+  Eigen::Matrix3d homography = Eigen::Matrix3d::Identity();
+};
+
+class AprilTagDetector {
+ public:
+  static Result<AprilTagDetector> Create(const AprilTagDetectorOptions& options = {});
+
+  AprilTagDetector(AprilTagDetector&&) noexcept;
+  AprilTagDetector& operator=(AprilTagDetector&&) noexcept;
+  AprilTagDetector(const AprilTagDetector&) = delete;
+  AprilTagDetector& operator=(const AprilTagDetector&) = delete;
+  ~AprilTagDetector();
+
+  Result<std::vector<TagDetection>> Detect(const cv::Mat& image) const;
+
+  const AprilTagDetectorOptions& options() const;
+
+ private:
+  struct Impl;
+  explicit AprilTagDetector(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace plantshadow

@@ -1,0 +1,241 @@
+#include "plantshadow/vision/apriltag_detector.h"
+
+#include <cmath>
+#include <random>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "plantshadow/vision/synthetic_tag.h"
+#include "plantshadow/vision/tag_image.h"
+
+namespace plantshadow {
+namespace {
+
+// One detector for the whole suite: building the decode table costs ~0.4 s.
+const AprilTagDetector& Detector() {
+  static AprilTagDetector* detector = [] {
+    AprilTagDetectorOptions options;
+    options.families = {"tagStandard52h13", "tag36h11"};
+    if (getenv("PS_DECIMATE")) options.quad_decimate = atof(getenv("PS_DECIMATE"));
+    if (getenv("PS_SIGMA")) options.quad_sigma = atof(getenv("PS_SIGMA"));
+    if (getenv("PS_NOREFINE")) options.refine_edges = false;
+    if (getenv("PS_NOSUBPIXEL")) options.subpixel_edges = false;
+    auto d = AprilTagDetector::Create(options);
+    EXPECT_TRUE(d.ok()) << d.error().ToString();
+    return new AprilTagDetector(std::move(d).value());
+  }();
+  return *detector;
+}
+
+struct Scene {
+  cv::Mat image;
+  Eigen::Matrix<double, 2, 4> corners;  // true quad corners, detector order
+  Eigen::Vector2d centre;               // true image of the quad centre
+};
+
+// A tag whose quad is a square of `quad_px` pixels centred at `centre`,
+// rotated by `angle` and tilted by a perspective term.
+Scene MakeScene(const std::string& family, int id, double quad_px, double angle, double tilt,
+                Eigen::Vector2d centre, cv::Size size = cv::Size(400, 400), unsigned char background = 128) {
+  Scene s;
+  s.image = cv::Mat(size, CV_8UC1, cv::Scalar(background));
+  // Ideal (a, b) in [-1,1]^2, b down the printed tag; a rotation, then a
+  // perspective term along a, then scale and translation.
+  const double a_i[4] = {-1, 1, 1, -1};
+  const double b_i[4] = {1, 1, -1, -1};
+  const double c = std::cos(angle), sn = std::sin(angle);
+  for (int k = 0; k < 4; ++k) {
+    const double w = 1.0 + tilt * a_i[k];
+    const double x = (c * a_i[k] - sn * b_i[k]) / w;
+    const double y = (sn * a_i[k] + c * b_i[k]) / w;
+    s.corners.col(k) = centre + 0.5 * quad_px * Eigen::Vector2d(x, y);
+  }
+  auto bitmap = RenderTagImage(family, id);
+  EXPECT_TRUE(bitmap.ok());
+  auto layout = GetTagFamilyLayout(family);
+  const Eigen::Matrix3d image_from_cell = ImageFromCellForQuad(layout->total_width, layout->width_at_border, s.corners);
+  DrawTagSupersampled(s.image, *bitmap, image_from_cell, 8);
+  const double mid = layout->total_width / 2.0;
+  const Eigen::Vector3d p = image_from_cell * Eigen::Vector3d(mid, mid, 1);
+  s.centre = p.hnormalized();
+  return s;
+}
+
+double MaxCornerError(const TagDetection& d, const Scene& s) {
+  double e = 0;
+  for (int k = 0; k < 4; ++k) e = std::max(e, (d.corners[static_cast<size_t>(k)] - s.corners.col(k)).norm());
+  return e;
+}
+
+// Sizes, rotations and perspective tilts: right id, corners and centre within
+// 0.3 px of the rendered truth (quads >= 50 px), in libapriltag's corner order.
+TEST(AprilTagDetectorTest, CornersWithinASubPixelOfTruth) {
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> jitter(-0.5, 0.5);
+  int cases = 0;
+  for (double quad_px : {50.0, 80.0, 140.0}) {
+    for (double angle : {0.0, 0.7, 2.0, -2.6}) {
+      for (double tilt : {0.0, 0.25}) {
+        const int id = static_cast<int>(rng() % 48000);
+        const Eigen::Vector2d centre(250 + jitter(rng), 250 + jitter(rng));
+        Scene s = MakeScene("tagStandard52h13", id, quad_px, angle, tilt, centre, cv::Size(500, 500));
+        auto det = Detector().Detect(s.image);
+        ASSERT_TRUE(det.ok()) << det.error().ToString();
+        ASSERT_EQ(det->size(), 1u) << "quad " << quad_px << " angle " << angle << " tilt " << tilt;
+        const TagDetection& d = det->front();
+        EXPECT_EQ(d.id, id);
+        EXPECT_EQ(d.family, "tagStandard52h13");
+        EXPECT_EQ(d.hamming, 0);
+        EXPECT_GT(d.decision_margin, 20.0);
+        EXPECT_LT(MaxCornerError(d, s), 0.3) << "quad " << quad_px << " angle " << angle << " tilt " << tilt;
+        if (getenv("PS_PRINT")) {
+          for (int k = 0; k < 4; ++k) std::cout << (d.corners[k] - s.corners.col(k)).transpose() << " | ";
+          std::cout << " quad " << quad_px << " angle " << angle << " tilt " << tilt << " centre " << centre.transpose() << "\n";
+        }
+        EXPECT_LT((d.centre - s.centre).norm(), 0.3);
+        ++cases;
+      }
+    }
+  }
+  EXPECT_EQ(cases, 24);
+}
+
+TEST(AprilTagDetectorTest, HomographyMapsIdealSquareToCornersAndCentre) {
+  Scene s = MakeScene("tagStandard52h13", 123, 100, 0.4, 0.2, {160.2, 140.9}, cv::Size(320, 300));
+  auto det = Detector().Detect(s.image);
+  ASSERT_TRUE(det.ok());
+  ASSERT_EQ(det->size(), 1u);
+  const TagDetection& d = det->front();
+  const double a[4] = {-1, 1, 1, -1};
+  const double b[4] = {1, 1, -1, -1};
+  for (size_t k = 0; k < 4; ++k) {
+    const Eigen::Vector2d p = (d.homography * Eigen::Vector3d(a[k], b[k], 1)).hnormalized();
+    EXPECT_LT((p - d.corners[k]).norm(), 1e-6) << k;
+  }
+  EXPECT_LT(((d.homography * Eigen::Vector3d(0, 0, 1)).hnormalized() - d.centre).norm(), 1e-6);
+  EXPECT_DOUBLE_EQ(d.homography(2, 2), 1.0);
+  // Counter-clockwise on screen (image y down): negative signed area.
+  double area2 = 0;
+  for (size_t k = 0; k < 4; ++k) {
+    const auto& p = d.corners[k];
+    const auto& q = d.corners[(k + 1) % 4];
+    area2 += p.x() * q.y() - q.x() * p.y();
+  }
+  EXPECT_LT(area2, 0);
+}
+
+TEST(AprilTagDetectorTest, UprightTagCornerZeroIsBottomLeft) {
+  // No rotation: the printed tag is upright in the image, so corner 0 (tag
+  // frame (-e/2, -e/2)) is bottom-left: smallest x, largest y.
+  Scene s = MakeScene("tag36h11", 5, 90, 0.0, 0.0, {150, 150}, cv::Size(300, 300), 255);
+  auto det = Detector().Detect(s.image);
+  ASSERT_TRUE(det.ok());
+  ASSERT_EQ(det->size(), 1u);
+  const auto& c = det->front().corners;
+  EXPECT_NEAR(c[0].x(), 105, 0.3);
+  EXPECT_NEAR(c[0].y(), 195, 0.3);
+  EXPECT_NEAR(c[1].x(), 195, 0.3);
+  EXPECT_NEAR(c[1].y(), 195, 0.3);
+  EXPECT_NEAR(c[2].x(), 195, 0.3);
+  EXPECT_NEAR(c[2].y(), 105, 0.3);
+  EXPECT_NEAR(c[3].x(), 105, 0.3);
+  EXPECT_NEAR(c[3].y(), 105, 0.3);
+  EXPECT_EQ(det->front().id, 5);
+  EXPECT_EQ(det->front().family, "tag36h11");
+}
+
+TEST(AprilTagDetectorTest, NoTagNoDetection) {
+  cv::Mat noise(240, 320, CV_8UC1);
+  cv::RNG rng(7);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+  cv::Mat shapes(240, 320, CV_8UC1, cv::Scalar(200));
+  cv::rectangle(shapes, cv::Rect(40, 40, 80, 80), cv::Scalar(0), cv::FILLED);  // a black square, no code
+  cv::circle(shapes, cv::Point(220, 120), 50, cv::Scalar(30), cv::FILLED);
+  for (const cv::Mat* image : {&noise, &shapes}) {
+    auto det = Detector().Detect(*image);
+    ASSERT_TRUE(det.ok());
+    EXPECT_TRUE(det->empty());
+  }
+}
+
+TEST(AprilTagDetectorTest, GreyAndBgrGiveTheSameResult) {
+  Scene s = MakeScene("tagStandard52h13", 99, 70, 1.1, 0.1, {120, 110}, cv::Size(240, 220));
+  cv::Mat bgr;
+  cv::cvtColor(s.image, bgr, cv::COLOR_GRAY2BGR);
+  auto grey_det = Detector().Detect(s.image);
+  auto bgr_det = Detector().Detect(bgr);
+  ASSERT_TRUE(grey_det.ok() && bgr_det.ok());
+  ASSERT_EQ(grey_det->size(), 1u);
+  ASSERT_EQ(bgr_det->size(), 1u);
+  EXPECT_EQ(grey_det->front().id, bgr_det->front().id);
+  for (size_t k = 0; k < 4; ++k) EXPECT_EQ(grey_det->front().corners[k], bgr_det->front().corners[k]);
+  EXPECT_EQ(grey_det->front().homography, bgr_det->front().homography);
+}
+
+TEST(AprilTagDetectorTest, RejectsUnsupportedImages) {
+  EXPECT_EQ(Detector().Detect(cv::Mat()).error().code, ErrorCode::kInvalidArgument);
+  auto f = Detector().Detect(cv::Mat(10, 10, CV_32FC1, cv::Scalar(0)));
+  ASSERT_FALSE(f.ok());
+  EXPECT_NE(f.error().message.find("CV_8UC1"), std::string::npos) << f.error().message;
+  EXPECT_FALSE(Detector().Detect(cv::Mat(10, 10, CV_8UC4, cv::Scalar(0))).ok());
+}
+
+TEST(AprilTagDetectorTest, OptionsCheck) {
+  AprilTagDetectorOptions o;
+  EXPECT_TRUE(o.Check().ok());
+  EXPECT_EQ(o.families, std::vector<std::string>{"tagStandard52h13"});
+  EXPECT_EQ(o.error_bits, 1);
+  auto bad = [](auto mutate) {
+    AprilTagDetectorOptions x;
+    mutate(x);
+    return x.Check();
+  };
+  Status s = bad([](auto& x) { x.families = {"tag99h99"}; });
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("tag99h99"), std::string::npos);
+  EXPECT_NE(s.error().message.find("tagStandard52h13"), std::string::npos);  // lists known families
+  EXPECT_FALSE(bad([](auto& x) { x.families = {}; }).ok());
+  EXPECT_FALSE(bad([](auto& x) { x.families = {"tag36h11", "tag36h11"}; }).ok());
+  EXPECT_FALSE(bad([](auto& x) { x.error_bits = -1; }).ok());
+  EXPECT_FALSE(bad([](auto& x) { x.error_bits = 4; }).ok());
+  EXPECT_FALSE(bad([](auto& x) { x.families = {"tag16h5"}; x.error_bits = 3; }).ok());  // h = 5
+  EXPECT_FALSE(bad([](auto& x) { x.quad_decimate = 0.5; }).ok());
+  EXPECT_FALSE(bad([](auto& x) { x.quad_decimate = std::nan(""); }).ok());
+  EXPECT_FALSE(bad([](auto& x) { x.nthreads = 0; }).ok());
+  EXPECT_FALSE(bad([](auto& x) { x.decode_sharpening = -1; }).ok());
+  EXPECT_FALSE(bad([](auto& x) { x.min_decision_margin = -1; }).ok());
+  EXPECT_FALSE(AprilTagDetector::Create(AprilTagDetectorOptions{{"nope"}}).ok());
+}
+
+TEST(AprilTagDetectorTest, MovedDetectorStillDetects) {
+  AprilTagDetectorOptions options;
+  options.families = {"tag36h11"};
+  options.error_bits = 0;
+  auto created = AprilTagDetector::Create(options);
+  ASSERT_TRUE(created.ok());
+  AprilTagDetector moved = std::move(created).value();
+  Scene s = MakeScene("tag36h11", 3, 80, 0.2, 0.0, {100, 100}, cv::Size(200, 200), 255);
+  auto det = moved.Detect(s.image);
+  ASSERT_TRUE(det.ok());
+  ASSERT_EQ(det->size(), 1u);
+  EXPECT_EQ(det->front().id, 3);
+  EXPECT_EQ(moved.options().error_bits, 0);
+}
+
+TEST(AprilTagDetectorTest, MinDecisionMarginFilters) {
+  AprilTagDetectorOptions options;
+  options.families = {"tag36h11"};
+  options.error_bits = 0;
+  options.min_decision_margin = 1e6;
+  auto d = AprilTagDetector::Create(options);
+  ASSERT_TRUE(d.ok());
+  Scene s = MakeScene("tag36h11", 3, 80, 0.2, 0.0, {100, 100}, cv::Size(200, 200), 255);
+  auto det = d->Detect(s.image);
+  ASSERT_TRUE(det.ok());
+  EXPECT_TRUE(det->empty());
+}
+
+}  // namespace
+}  // namespace plantshadow
