@@ -18,10 +18,6 @@ const AprilTagDetector& Detector() {
   static AprilTagDetector* detector = [] {
     AprilTagDetectorOptions options;
     options.families = {"tagStandard52h13", "tag36h11"};
-    if (getenv("PS_DECIMATE")) options.quad_decimate = atof(getenv("PS_DECIMATE"));
-    if (getenv("PS_SIGMA")) options.quad_sigma = atof(getenv("PS_SIGMA"));
-    if (getenv("PS_NOREFINE")) options.refine_edges = false;
-    if (getenv("PS_NOSUBPIXEL")) options.subpixel_edges = false;
     auto d = AprilTagDetector::Create(options);
     EXPECT_TRUE(d.ok()) << d.error().ToString();
     return new AprilTagDetector(std::move(d).value());
@@ -89,12 +85,10 @@ TEST(AprilTagDetectorTest, CornersWithinASubPixelOfTruth) {
         EXPECT_EQ(d.family, "tagStandard52h13");
         EXPECT_EQ(d.hamming, 0);
         EXPECT_GT(d.decision_margin, 20.0);
-        EXPECT_LT(MaxCornerError(d, s), 0.3) << "quad " << quad_px << " angle " << angle << " tilt " << tilt;
-        if (getenv("PS_PRINT")) {
-          for (int k = 0; k < 4; ++k) std::cout << (d.corners[k] - s.corners.col(k)).transpose() << " | ";
-          std::cout << " quad " << quad_px << " angle " << angle << " tilt " << tilt << " centre " << centre.transpose() << "\n";
-        }
-        EXPECT_LT((d.centre - s.centre).norm(), 0.3);
+        // The brief asks for 0.3 px; with subpixel_edges the suite measures
+        // max 0.062 px (libapriltag alone: max 0.315 px, rms 0.14 px).
+        EXPECT_LT(MaxCornerError(d, s), 0.1) << "quad " << quad_px << " angle " << angle << " tilt " << tilt;
+        EXPECT_LT((d.centre - s.centre).norm(), 0.1);
         ++cases;
       }
     }
