@@ -1,0 +1,693 @@
+#include "plantshadow/server/emulator/camera_emulator.h"
+
+#include <httplib.h>
+#include <pugixml.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <ctime>
+#include <mutex>
+#include <numbers>
+#include <thread>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "plantshadow/camera/onvif/onvif_soap.h"
+#include "plantshadow/camera/onvif/ws_security.h"
+#include "plantshadow/core/clock.h"
+#include "plantshadow/core/log.h"
+#include "plantshadow/server/emulator/digest_auth.h"
+
+namespace plantshadow {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr const char* kBoundary = "plantshadowframe";
+
+double MapRange(double v, double a0, double a1, double b0, double b1) {
+  if (a1 == a0) return b0;
+  return b0 + (v - a0) * (b1 - b0) / (a1 - a0);
+}
+
+std::string Fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), format, v);
+  return buf;
+}
+
+bool ParseDouble(const std::string& text, double* out) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
+}  // namespace
+
+Status CameraEmulatorOptions::Check() const {
+  if (port < 0 || port > 65535 || !(time_scale >= 0) || !(latency_ms >= 0) || drop_stream_after < 0 ||
+      fail_every < 0 || !(stream_fps > 0) || jpeg_quality < 1 || jpeg_quality > 100 || host.empty()) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "camera emulator options: port 0..65535, time_scale >= 0, latency_ms >= 0, "
+                     "drop_stream_after >= 0, fail_every >= 0, stream_fps > 0, jpeg_quality 1..100 and a host");
+  }
+  if (!user.empty() && password.empty()) {
+    return MakeError(ErrorCode::kAuth, std::string("camera emulator: --user needs a password in ") +
+                                           "PLANTSHADOW_CAMERA_PASSWORD");
+  }
+  return Status::Ok();
+}
+
+Result<CameraEmulatorOptions::Protocol> ParseEmulatorProtocol(const std::string& name) {
+  if (name == "vapix") return CameraEmulatorOptions::Protocol::kVapix;
+  if (name == "onvif") return CameraEmulatorOptions::Protocol::kOnvif;
+  return MakeError(ErrorCode::kInvalidArgument, "--protocol '" + name + "': expected vapix or onvif");
+}
+
+class CameraEmulator::Impl {
+ public:
+  Impl(PtzCamera& camera, const CameraEmulatorOptions& options)
+      : camera_(camera),
+        options_(options),
+        auth_("plantshadow-emulator", options.user, options.password) {}
+
+  Status Init();
+  void Serve() { server_.listen_after_bind(); }
+  void Stop() {
+    {
+      std::lock_guard<std::mutex> lock(stream_mutex_);
+      stopping_ = true;
+    }
+    stream_cv_.notify_all();
+    server_.stop();
+  }
+
+  PtzCamera& camera_;
+  CameraEmulatorOptions options_;
+  DigestAuthenticator auth_;
+  httplib::Server server_;
+  WallClock wall_;
+  int port_ = 0;
+  std::thread thread_;
+
+  std::mutex mutex_;  // camera and move state
+  PtzPosition from_, to_;
+  double move_start_ = 0, move_end_ = 0;
+  std::string jpeg_current_, jpeg_pending_;
+  bool onvif_spherical_ = false;
+  PtzLimits limits_;
+
+  std::mutex stream_mutex_;
+  std::condition_variable stream_cv_;
+  bool stopping_ = false;
+
+  std::atomic<long> requests_{0}, moves_{0}, injected_{0}, auth_rejections_{0}, frames_streamed_{0},
+      stream_drops_{0};
+  std::atomic<double> camera_time_{0};
+
+ private:
+  // State helpers (mutex_ held).
+  void Advance(double now) {
+    if (now >= move_end_ && !jpeg_pending_.empty()) {
+      jpeg_current_ = std::move(jpeg_pending_);
+      jpeg_pending_.clear();
+    }
+  }
+  PtzPosition CurrentPosition(double now) const {
+    if (now >= move_end_ || move_end_ <= move_start_) return to_;
+    const double s = (now - move_start_) / (move_end_ - move_start_);
+    PtzPosition p;
+    p.pan = from_.pan + s * std::remainder(to_.pan - from_.pan, 2 * std::numbers::pi);
+    p.pan = std::remainder(p.pan, 2 * std::numbers::pi);
+    p.tilt = from_.tilt + s * (to_.tilt - from_.tilt);
+    p.zoom = from_.zoom + s * (to_.zoom - from_.zoom);
+    return p;
+  }
+  Result<std::string> Encode(const cv::Mat& image) const {
+    std::vector<unsigned char> bytes;
+    if (!cv::imencode(".jpg", image, bytes, {cv::IMWRITE_JPEG_QUALITY, options_.jpeg_quality})) {
+      return MakeError(ErrorCode::kInternal, "camera emulator: JPEG encoding failed");
+    }
+    return std::string(bytes.begin(), bytes.end());
+  }
+
+ public:
+  bool Moving(double now) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return now < move_end_;
+  }
+  PtzPosition Position() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double now = wall_.Now();
+    Advance(now);
+    return CurrentPosition(now);
+  }
+  std::string Jpeg() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Advance(wall_.Now());
+    return jpeg_current_;
+  }
+  Status Move(const PtzPosition& target, double speed);
+  Status GrabInitialFrame();
+
+  bool Authorised(const httplib::Request& req) const {
+    if (options_.user.empty()) return true;
+    return auth_.Check(req.get_header_value("Authorization"), req.method, req.target, wall_.Now()) ==
+           DigestAuthenticator::Outcome::kOk;
+  }
+  void Challenge(const httplib::Request& req, httplib::Response& res) {
+    ++auth_rejections_;
+    const auto outcome =
+        auth_.Check(req.get_header_value("Authorization"), req.method, req.target, wall_.Now());
+    res.status = 401;
+    res.set_header("WWW-Authenticate", auth_.Challenge(wall_.Now(), outcome == DigestAuthenticator::Outcome::kStale));
+    res.set_content("Unauthorized", "text/plain");
+  }
+
+  std::string BaseUrl() const { return "http://" + options_.host + ":" + std::to_string(port_); }
+
+  void HandlePtzCgi(const httplib::Request& req, httplib::Response& res);
+  void HandleStream(const httplib::Request& req, httplib::Response& res);
+  void HandleSnapshot(const httplib::Request& req, httplib::Response& res);
+  void HandleSoap(const httplib::Request& req, httplib::Response& res);
+  std::string SoapAction(const std::string& action, pugi::xml_node request, httplib::Response& res);
+};
+
+Status CameraEmulator::Impl::GrabInitialFrame() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto limits = camera_.GetLimits();
+  if (!limits.ok()) return limits.error();
+  limits_ = *limits;
+  auto position = camera_.GetPosition();
+  if (!position.ok()) return position.error();
+  from_ = to_ = *position;
+  const double t0 = camera_.clock().Now();
+  auto frame = camera_.GrabFrame();
+  if (!frame.ok()) return frame.error();
+  camera_time_ = camera_time_ + (camera_.clock().Now() - t0);
+  auto jpeg = Encode(frame->image);
+  if (!jpeg.ok()) return jpeg.error();
+  jpeg_current_ = std::move(*jpeg);
+  return Status::Ok();
+}
+
+Status CameraEmulator::Impl::Move(const PtzPosition& target, double speed) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double now = wall_.Now();
+  // A command during a move ends the previous one at once.
+  if (now < move_end_) {
+    move_end_ = now;
+  }
+  Advance(now);
+  const PtzPosition start = CurrentPosition(now);
+  const double t0 = camera_.clock().Now();
+  PS_RETURN_IF_ERROR(camera_.MoveAbsolute(target, speed));
+  PS_RETURN_IF_ERROR(camera_.WaitUntilIdle(3600.0));
+  auto position = camera_.GetPosition();
+  if (!position.ok()) return position.error();
+  auto frame = camera_.GrabFrame();
+  if (!frame.ok()) return frame.error();
+  const double dt = camera_.clock().Now() - t0;
+  camera_time_ = camera_time_ + dt;
+  ++moves_;
+  auto jpeg = Encode(frame->image);
+  if (!jpeg.ok()) return jpeg.error();
+  from_ = start;
+  to_ = *position;
+  move_start_ = now;
+  move_end_ = now + dt * options_.time_scale;
+  jpeg_pending_ = std::move(*jpeg);
+  Advance(now);
+  return Status::Ok();
+}
+
+void CameraEmulator::Impl::HandlePtzCgi(const httplib::Request& req, httplib::Response& res) {
+  if (req.has_param("query")) {
+    const std::string q = req.get_param_value("query");
+    if (q == "position") {
+      const PtzPosition p = Position();
+      res.set_content("pan=" + Fmt("%.4f", p.pan / kDeg) + "\ntilt=" + Fmt("%.4f", p.tilt / kDeg) +
+                          "\nzoom=" + Fmt("%.0f", p.zoom) + "\niris=5000\nfocus=5000\nautofocus=on\n",
+                      "text/plain");
+    } else if (q == "limits") {
+      const PtzLimits& l = limits_;
+      res.set_content("MinPan=" + Fmt("%.2f", l.min_pan / kDeg) + "\nMaxPan=" + Fmt("%.2f", l.max_pan / kDeg) +
+                          "\nMinTilt=" + Fmt("%.2f", l.min_tilt / kDeg) + "\nMaxTilt=" +
+                          Fmt("%.2f", l.max_tilt / kDeg) + "\nMinZoom=" + Fmt("%.0f", l.min_zoom) +
+                          "\nMaxZoom=" + Fmt("%.0f", l.max_zoom) + "\nMinIris=1\nMaxIris=9999\n",
+                      "text/plain");
+    } else {
+      res.set_content("Error: query=" + q + " is not supported (position, limits)\n", "text/plain");
+    }
+    return;
+  }
+  PtzPosition target = Position();
+  double speed_steps = 100;
+  struct Field {
+    const char* name;
+    double* value;
+    double scale;
+  } fields[] = {{"pan", &target.pan, kDeg}, {"tilt", &target.tilt, kDeg}, {"zoom", &target.zoom, 1.0},
+                {"speed", &speed_steps, 1.0}};
+  bool any = false;
+  for (const Field& f : fields) {
+    if (!req.has_param(f.name)) continue;
+    double v = 0;
+    if (!ParseDouble(req.get_param_value(f.name), &v)) {
+      res.set_content(std::string("Error: ") + f.name + "=" + req.get_param_value(f.name) + " is not a number\n",
+                      "text/plain");
+      return;
+    }
+    *f.value = v * f.scale;
+    if (std::string(f.name) != "speed") any = true;
+  }
+  if (!any) {
+    res.set_content("Error: no pan, tilt, zoom or query parameter\n", "text/plain");
+    return;
+  }
+  if (speed_steps < 1 || speed_steps > 100) {
+    res.set_content("Error: speed=" + Fmt("%g", speed_steps) + " outside 1..100\n", "text/plain");
+    return;
+  }
+  const Status moved = Move(target, speed_steps / 100.0);
+  if (!moved.ok()) {
+    res.set_content("Error: " + moved.error().message + "\n", "text/plain");
+    return;
+  }
+  res.status = 204;
+}
+
+void CameraEmulator::Impl::HandleSnapshot(const httplib::Request&, httplib::Response& res) {
+  res.set_content(Jpeg(), "image/jpeg");
+}
+
+void CameraEmulator::Impl::HandleStream(const httplib::Request&, httplib::Response& res) {
+  auto frames = std::make_shared<int>(0);
+  const double period = 1.0 / options_.stream_fps;
+  res.set_chunked_content_provider(
+      std::string("multipart/x-mixed-replace; boundary=") + kBoundary,
+      [this, frames, period](std::size_t, httplib::DataSink& sink) {
+        {
+          std::unique_lock<std::mutex> lock(stream_mutex_);
+          if (*frames > 0) {
+            stream_cv_.wait_for(lock, std::chrono::duration<double>(period), [this] { return stopping_; });
+          }
+          if (stopping_) return false;
+        }
+        if (options_.drop_stream_after > 0 && *frames >= options_.drop_stream_after) {
+          ++stream_drops_;
+          return false;  // drops the connection without the closing chunk
+        }
+        const std::string jpeg = Jpeg();
+        const std::string head = std::string("--") + kBoundary + "\r\nContent-Type: image/jpeg\r\nContent-Length: " +
+                                 std::to_string(jpeg.size()) + "\r\n\r\n";
+        if (!sink.write(head.data(), head.size()) || !sink.write(jpeg.data(), jpeg.size()) ||
+            !sink.write("\r\n", 2)) {
+          return false;
+        }
+        ++*frames;
+        ++frames_streamed_;
+        return true;
+      });
+}
+
+namespace {
+
+std::string Envelope(const std::string& body) {
+  return std::string("<?xml version=\"1.0\" encoding=\"UTF-8\"?>") +
+         "<env:Envelope xmlns:env=\"http://www.w3.org/2003/05/soap-envelope\" "
+         "xmlns:tds=\"http://www.onvif.org/ver10/device/wsdl\" xmlns:trt=\"http://www.onvif.org/ver10/media/wsdl\" "
+         "xmlns:tptz=\"http://www.onvif.org/ver20/ptz/wsdl\" xmlns:tt=\"http://www.onvif.org/ver10/schema\" "
+         "xmlns:ter=\"http://www.onvif.org/ver10/error\"><env:Body>" +
+         body + "</env:Body></env:Envelope>";
+}
+
+std::string Fault(const char* code, const char* subcode, const std::string& reason) {
+  return Envelope(std::string("<env:Fault><env:Code><env:Value>") + code + "</env:Value><env:Subcode><env:Value>" +
+                  subcode + "</env:Value></env:Subcode></env:Code><env:Reason><env:Text xml:lang=\"en\">" +
+                  XmlEscape(reason) + "</env:Text></env:Reason></env:Fault>");
+}
+
+std::string UtcDateTimeXml(const char* element) {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[512];
+  std::snprintf(buf, sizeof(buf),
+                "<tt:%s><tt:Time><tt:Hour>%d</tt:Hour><tt:Minute>%d</tt:Minute><tt:Second>%d</tt:Second></tt:Time>"
+                "<tt:Date><tt:Year>%d</tt:Year><tt:Month>%d</tt:Month><tt:Day>%d</tt:Day></tt:Date></tt:%s>",
+                element, tm.tm_hour, tm.tm_min, tm.tm_sec, tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday, element);
+  return buf;
+}
+
+// Checks a WS-UsernameToken: 1 valid, 0 absent, -1 present but wrong.
+int CheckUsernameToken(pugi::xml_node envelope, const std::string& user, const std::string& password) {
+  const pugi::xml_node token = Descendant(Child(Child(envelope, "Header"), "Security"), "UsernameToken");
+  if (!token) return 0;
+  const std::string name = Child(token, "Username").text().as_string();
+  const pugi::xml_node pw = Child(token, "Password");
+  const std::string created = Child(token, "Created").text().as_string();
+  auto nonce = Base64Decode(Child(token, "Nonce").text().as_string());
+  if (name != user || !nonce.ok()) return -1;
+  const std::string type = pw.attribute("Type").as_string();
+  const std::string given = pw.text().as_string();
+  if (type.find("#PasswordText") != std::string::npos) return given == password ? 1 : -1;
+  return WsPasswordDigest(*nonce, created, password) == given ? 1 : -1;
+}
+
+}  // namespace
+
+void CameraEmulator::Impl::HandleSoap(const httplib::Request& req, httplib::Response& res) {
+  pugi::xml_document doc;
+  // libcurl probes a Digest server with an empty POST first: challenge before parsing.
+  if (!options_.user.empty() && req.body.empty() && !Authorised(req)) {
+    Challenge(req, res);
+    return;
+  }
+  if (!doc.load_buffer(req.body.data(), req.body.size())) {
+    res.status = 400;
+    res.set_content(Fault("env:Sender", "ter:WellFormed", "the request is not XML"), "application/soap+xml");
+    return;
+  }
+  const pugi::xml_node envelope = Child(doc, "Envelope");
+  const pugi::xml_node body = Child(envelope, "Body");
+  pugi::xml_node request;
+  for (pugi::xml_node c = body.first_child(); c; c = c.next_sibling()) {
+    if (c.type() == pugi::node_element) {
+      request = c;
+      break;
+    }
+  }
+  if (!request) {
+    res.status = 400;
+    res.set_content(Fault("env:Sender", "ter:WellFormed", "no SOAP 1.2 Envelope/Body request element"),
+                    "application/soap+xml");
+    return;
+  }
+  const std::string action = LocalName(request.name());
+  if (!options_.user.empty() && action != "GetSystemDateAndTime") {
+    const int token = CheckUsernameToken(envelope, options_.user, options_.password);
+    if (token < 0) {
+      ++auth_rejections_;
+      res.status = 400;
+      res.set_content(Fault("env:Sender", "ter:NotAuthorized", "Sender not authorized"), "application/soap+xml");
+      return;
+    }
+    if (token == 0 && !Authorised(req)) {
+      Challenge(req, res);
+      return;
+    }
+  }
+  const std::string reply = SoapAction(action, request, res);
+  res.set_content(reply, "application/soap+xml; charset=utf-8");
+}
+
+std::string CameraEmulator::Impl::SoapAction(const std::string& action, pugi::xml_node request,
+                                             httplib::Response& res) {
+  const std::string base = BaseUrl();
+  const PtzLimits& l = limits_;
+  if (action == "GetSystemDateAndTime") {
+    return Envelope("<tds:GetSystemDateAndTimeResponse><tds:SystemDateAndTime><tt:DateTimeType>NTP</tt:DateTimeType>"
+                    "<tt:DaylightSavings>false</tt:DaylightSavings><tt:TimeZone><tt:TZ>UTC0</tt:TZ></tt:TimeZone>" +
+                    UtcDateTimeXml("UTCDateTime") + "</tds:SystemDateAndTime></tds:GetSystemDateAndTimeResponse>");
+  }
+  if (action == "GetCapabilities") {
+    return Envelope("<tds:GetCapabilitiesResponse><tds:Capabilities><tt:Device><tt:XAddr>" + base +
+                    "/onvif/device_service</tt:XAddr></tt:Device><tt:Media><tt:XAddr>" + base +
+                    "/onvif/media_service</tt:XAddr><tt:StreamingCapabilities><tt:RTPMulticast>false</tt:RTPMulticast>"
+                    "<tt:RTP_TCP>false</tt:RTP_TCP><tt:RTP_RTSP_TCP>false</tt:RTP_RTSP_TCP></tt:StreamingCapabilities>"
+                    "</tt:Media><tt:PTZ><tt:XAddr>" +
+                    base + "/onvif/ptz_service</tt:XAddr></tt:PTZ></tds:Capabilities></tds:GetCapabilitiesResponse>");
+  }
+  if (action == "GetServices") {
+    auto service = [&](const char* ns, const char* path, int major) {
+      return std::string("<tds:Service><tds:Namespace>") + ns + "</tds:Namespace><tds:XAddr>" + base + path +
+             "</tds:XAddr><tds:Version><tt:Major>" + std::to_string(major) +
+             "</tt:Major><tt:Minor>0</tt:Minor></tds:Version></tds:Service>";
+    };
+    return Envelope("<tds:GetServicesResponse>" +
+                    service("http://www.onvif.org/ver10/device/wsdl", "/onvif/device_service", 2) +
+                    service("http://www.onvif.org/ver10/media/wsdl", "/onvif/media_service", 2) +
+                    service("http://www.onvif.org/ver20/ptz/wsdl", "/onvif/ptz_service", 2) +
+                    "</tds:GetServicesResponse>");
+  }
+  if (action == "GetDeviceInformation") {
+    return Envelope("<tds:GetDeviceInformationResponse><tds:Manufacturer>plantshadow</tds:Manufacturer>"
+                    "<tds:Model>virtual PTZ (" + XmlEscape(camera_.Describe()) +
+                    ")</tds:Model><tds:FirmwareVersion>0.1.0</tds:FirmwareVersion><tds:SerialNumber>0</tds:SerialNumber>"
+                    "<tds:HardwareId>emulator</tds:HardwareId></tds:GetDeviceInformationResponse>");
+  }
+  const std::string ptz_config =
+      "<tt:Name>ptz</tt:Name><tt:UseCount>1</tt:UseCount><tt:NodeToken>ptz_node_1</tt:NodeToken>"
+      "<tt:DefaultAbsolutePantTiltPositionSpace>" + std::string(kPanTiltGenericSpace) +
+      "</tt:DefaultAbsolutePantTiltPositionSpace><tt:DefaultAbsoluteZoomPositionSpace>" + kZoomGenericSpace +
+      "</tt:DefaultAbsoluteZoomPositionSpace><tt:DefaultPTZSpeed><tt:PanTilt x=\"1\" y=\"1\" space=\"" +
+      kPanTiltGenericSpeedSpace + "\"/><tt:Zoom x=\"1\" space=\"" + kZoomGenericSpeedSpace +
+      "\"/></tt:DefaultPTZSpeed><tt:DefaultPTZTimeout>PT10S</tt:DefaultPTZTimeout>";
+  if (action == "GetProfiles") {
+    return Envelope(
+        "<trt:GetProfilesResponse><trt:Profiles token=\"profile_1\" fixed=\"true\"><tt:Name>main</tt:Name>"
+        "<tt:VideoSourceConfiguration token=\"vsc_1\"><tt:Name>vsc</tt:Name><tt:UseCount>1</tt:UseCount>"
+        "<tt:SourceToken>video_src_1</tt:SourceToken><tt:Bounds x=\"0\" y=\"0\" width=\"1920\" height=\"1080\"/>"
+        "</tt:VideoSourceConfiguration><tt:VideoEncoderConfiguration token=\"vec_1\"><tt:Name>jpeg</tt:Name>"
+        "<tt:UseCount>1</tt:UseCount><tt:Encoding>JPEG</tt:Encoding><tt:Resolution><tt:Width>1920</tt:Width>"
+        "<tt:Height>1080</tt:Height></tt:Resolution><tt:Quality>" +
+        std::to_string(options_.jpeg_quality) + "</tt:Quality><tt:RateControl><tt:FrameRateLimit>" +
+        Fmt("%.0f", options_.stream_fps) +
+        "</tt:FrameRateLimit><tt:EncodingInterval>1</tt:EncodingInterval><tt:BitrateLimit>20000</tt:BitrateLimit>"
+        "</tt:RateControl><tt:SessionTimeout>PT60S</tt:SessionTimeout></tt:VideoEncoderConfiguration>"
+        "<tt:PTZConfiguration token=\"ptz_1\">" +
+        ptz_config + "</tt:PTZConfiguration></trt:Profiles></trt:GetProfilesResponse>");
+  }
+  if (action == "GetVideoSources") {
+    return Envelope("<trt:GetVideoSourcesResponse><trt:VideoSources token=\"video_src_1\"><tt:Framerate>" +
+                    Fmt("%.0f", options_.stream_fps) +
+                    "</tt:Framerate><tt:Resolution><tt:Width>1920</tt:Width><tt:Height>1080</tt:Height>"
+                    "</tt:Resolution></trt:VideoSources></trt:GetVideoSourcesResponse>");
+  }
+  if (action == "GetSnapshotUri") {
+    return Envelope("<trt:GetSnapshotUriResponse><trt:MediaUri><tt:Uri>" + base +
+                    "/onvif/snapshot.jpg</tt:Uri><tt:InvalidAfterConnect>false</tt:InvalidAfterConnect>"
+                    "<tt:InvalidAfterReboot>false</tt:InvalidAfterReboot><tt:Timeout>PT0S</tt:Timeout></trt:MediaUri>"
+                    "</trt:GetSnapshotUriResponse>");
+  }
+  if (action == "GetConfigurations") {
+    return Envelope("<tptz:GetConfigurationsResponse><tptz:PTZConfiguration token=\"ptz_1\">" + ptz_config +
+                    "</tptz:PTZConfiguration></tptz:GetConfigurationsResponse>");
+  }
+  const std::string spaces =
+      "<tt:AbsolutePanTiltPositionSpace><tt:URI>" + std::string(kPanTiltGenericSpace) +
+      "</tt:URI><tt:XRange><tt:Min>-1</tt:Min><tt:Max>1</tt:Max></tt:XRange><tt:YRange><tt:Min>-1</tt:Min>"
+      "<tt:Max>1</tt:Max></tt:YRange></tt:AbsolutePanTiltPositionSpace><tt:AbsolutePanTiltPositionSpace><tt:URI>" +
+      kPanTiltSphericalDegrees + "</tt:URI><tt:XRange><tt:Min>" + Fmt("%.2f", l.min_pan / kDeg) +
+      "</tt:Min><tt:Max>" + Fmt("%.2f", l.max_pan / kDeg) + "</tt:Max></tt:XRange><tt:YRange><tt:Min>" +
+      Fmt("%.2f", l.min_tilt / kDeg) + "</tt:Min><tt:Max>" + Fmt("%.2f", l.max_tilt / kDeg) +
+      "</tt:Max></tt:YRange></tt:AbsolutePanTiltPositionSpace><tt:AbsoluteZoomPositionSpace><tt:URI>" +
+      kZoomGenericSpace +
+      "</tt:URI><tt:XRange><tt:Min>0</tt:Min><tt:Max>1</tt:Max></tt:XRange></tt:AbsoluteZoomPositionSpace>"
+      "<tt:PanTiltSpeedSpace><tt:URI>" + kPanTiltGenericSpeedSpace +
+      "</tt:URI><tt:XRange><tt:Min>0</tt:Min><tt:Max>1</tt:Max></tt:XRange></tt:PanTiltSpeedSpace>"
+      "<tt:ZoomSpeedSpace><tt:URI>" + kZoomGenericSpeedSpace +
+      "</tt:URI><tt:XRange><tt:Min>0</tt:Min><tt:Max>1</tt:Max></tt:XRange></tt:ZoomSpeedSpace>";
+  if (action == "GetConfigurationOptions") {
+    return Envelope("<tptz:GetConfigurationOptionsResponse><tptz:PTZConfigurationOptions><tt:Spaces>" + spaces +
+                    "</tt:Spaces><tt:PTZTimeout><tt:Min>PT1S</tt:Min><tt:Max>PT60S</tt:Max></tt:PTZTimeout>"
+                    "</tptz:PTZConfigurationOptions></tptz:GetConfigurationOptionsResponse>");
+  }
+  if (action == "GetNodes") {
+    return Envelope("<tptz:GetNodesResponse><tptz:PTZNode token=\"ptz_node_1\" FixedHomePosition=\"false\">"
+                    "<tt:Name>ptz</tt:Name><tt:SupportedPTZSpaces>" + spaces +
+                    "</tt:SupportedPTZSpaces><tt:MaximumNumberOfPresets>0</tt:MaximumNumberOfPresets>"
+                    "<tt:HomeSupported>false</tt:HomeSupported></tptz:PTZNode></tptz:GetNodesResponse>");
+  }
+  if (action == "AbsoluteMove") {
+    const PtzPosition now = Position();
+    PtzPosition target = now;
+    const pugi::xml_node position = Child(request, "Position");
+    const pugi::xml_node pan_tilt = Child(position, "PanTilt");
+    const pugi::xml_node zoom = Child(position, "Zoom");
+    bool spherical = false;
+    if (pan_tilt) {
+      const std::string space = pan_tilt.attribute("space").as_string();
+      spherical = space == kPanTiltSphericalDegrees;
+      if (!space.empty() && !spherical && space != kPanTiltGenericSpace) {
+        res.status = 400;
+        return Fault("env:Sender", "ter:InvalidArgVal", "PanTilt space '" + space + "' is not supported");
+      }
+      const double x = pan_tilt.attribute("x").as_double(), y = pan_tilt.attribute("y").as_double();
+      if (spherical) {
+        target.pan = x * kDeg;
+        target.tilt = y * kDeg;
+      } else {
+        if (x < -1 || x > 1 || y < -1 || y > 1) {
+          res.status = 400;
+          return Fault("env:Sender", "ter:InvalidArgVal", "PanTilt x, y outside [-1, 1] of PositionGenericSpace");
+        }
+        target.pan = MapRange(x, -1, 1, l.min_pan, l.max_pan);
+        target.tilt = MapRange(y, -1, 1, l.min_tilt, l.max_tilt);
+      }
+    }
+    if (zoom) {
+      const double z = zoom.attribute("x").as_double();
+      if (z < 0 || z > 1) {
+        res.status = 400;
+        return Fault("env:Sender", "ter:InvalidArgVal", "Zoom x outside [0, 1] of PositionGenericSpace");
+      }
+      target.zoom = MapRange(z, 0, 1, l.min_zoom, l.max_zoom);
+    }
+    double speed = 1.0;
+    if (const pugi::xml_node s = Child(Child(request, "Speed"), "PanTilt")) speed = s.attribute("x").as_double(1.0);
+    if (!(speed > 0)) speed = 1.0;
+    if (speed > 1) speed = 1.0;
+    const Status moved = Move(target, speed);
+    if (!moved.ok()) {
+      res.status = 400;
+      return Fault("env:Sender", "ter:InvalidArgVal", moved.error().message);
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (pan_tilt) onvif_spherical_ = spherical;
+    }
+    return Envelope("<tptz:AbsoluteMoveResponse/>");
+  }
+  if (action == "GetStatus") {
+    const PtzPosition p = Position();
+    const bool moving = Moving(wall_.Now());
+    bool spherical = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      spherical = onvif_spherical_;
+    }
+    double x = 0, y = 0;
+    if (spherical) {
+      x = p.pan / kDeg;
+      y = p.tilt / kDeg;
+    } else {
+      x = MapRange(std::remainder(p.pan, 2 * std::numbers::pi), l.min_pan, l.max_pan, -1, 1);
+      y = MapRange(p.tilt, l.min_tilt, l.max_tilt, -1, 1);
+    }
+    const double z = MapRange(p.zoom, l.min_zoom, l.max_zoom, 0, 1);
+    const char* state = moving ? "MOVING" : "IDLE";
+    return Envelope("<tptz:GetStatusResponse><tptz:PTZStatus><tt:Position><tt:PanTilt x=\"" + Fmt("%.8f", x) +
+                    "\" y=\"" + Fmt("%.8f", y) + "\" space=\"" +
+                    (spherical ? kPanTiltSphericalDegrees : kPanTiltGenericSpace) + "\"/><tt:Zoom x=\"" +
+                    Fmt("%.8f", z) + "\" space=\"" + kZoomGenericSpace +
+                    "\"/></tt:Position><tt:MoveStatus><tt:PanTilt>" + state + "</tt:PanTilt><tt:Zoom>" + state +
+                    "</tt:Zoom></tt:MoveStatus>" + UtcDateTimeXml("UtcTime") +
+                    "</tptz:PTZStatus></tptz:GetStatusResponse>");
+  }
+  if (action == "Stop") {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double now = wall_.Now();
+    if (now < move_end_) move_end_ = now;  // plays the rest of the move back at once (the camera already moved)
+    return Envelope("<tptz:StopResponse/>");
+  }
+  res.status = 400;
+  return Fault("env:Receiver", "ter:ActionNotSupported", "the emulator does not implement " + action);
+}
+
+Status CameraEmulator::Impl::Init() {
+  PS_RETURN_IF_ERROR(GrabInitialFrame());
+  server_.set_keep_alive_max_count(100000);
+  server_.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    const long n = ++requests_;
+    if (options_.latency_ms > 0) {
+      std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(options_.latency_ms));
+    }
+    const bool stream = req.path == "/axis-cgi/mjpg/video.cgi";
+    if (options_.fail_every > 0 && !stream && n % options_.fail_every == 0) {
+      ++injected_;
+      res.status = 500;
+      if (options_.protocol == CameraEmulatorOptions::Protocol::kOnvif && req.method == "POST") {
+        res.set_content(Fault("env:Receiver", "ter:Action", "injected failure (--fail-every)"),
+                        "application/soap+xml");
+      } else {
+        res.set_content("Error: injected failure (--fail-every)\n", "text/plain");
+      }
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    const bool soap = req.method == "POST" && req.path.rfind("/onvif/", 0) == 0;
+    if (!soap && !Authorised(req)) {
+      Challenge(req, res);
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  if (options_.protocol == CameraEmulatorOptions::Protocol::kVapix) {
+    server_.Get("/axis-cgi/com/ptz.cgi",
+                [this](const httplib::Request& req, httplib::Response& res) { HandlePtzCgi(req, res); });
+    server_.Get("/axis-cgi/mjpg/video.cgi",
+                [this](const httplib::Request& req, httplib::Response& res) { HandleStream(req, res); });
+    server_.Get("/axis-cgi/jpg/image.cgi",
+                [this](const httplib::Request& req, httplib::Response& res) { HandleSnapshot(req, res); });
+  } else {
+    for (const char* path : {"/onvif/device_service", "/onvif/media_service", "/onvif/ptz_service"}) {
+      server_.Post(path, [this](const httplib::Request& req, httplib::Response& res) { HandleSoap(req, res); });
+    }
+    server_.Get("/onvif/snapshot.jpg",
+                [this](const httplib::Request& req, httplib::Response& res) { HandleSnapshot(req, res); });
+  }
+  if (options_.port == 0) {
+    port_ = server_.bind_to_any_port(options_.host);
+    if (port_ <= 0) {
+      return MakeError(ErrorCode::kIo, "camera emulator: cannot listen on " + options_.host + " (any port)");
+    }
+  } else {
+    if (!server_.bind_to_port(options_.host, options_.port)) {
+      return MakeError(ErrorCode::kIo, "camera emulator: cannot listen on " + options_.host + ":" +
+                                           std::to_string(options_.port) + " (in use or not a local address)");
+    }
+    port_ = options_.port;
+  }
+  return Status::Ok();
+}
+
+CameraEmulator::CameraEmulator(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+Result<std::unique_ptr<CameraEmulator>> CameraEmulator::Start(PtzCamera& camera,
+                                                              const CameraEmulatorOptions& options) {
+  PS_RETURN_IF_ERROR(options.Check());
+  auto impl = std::make_unique<Impl>(camera, options);
+  PS_RETURN_IF_ERROR(impl->Init());
+  Impl* raw = impl.get();
+  raw->thread_ = std::thread([raw] { raw->Serve(); });
+  // Wait until the server accepts connections.
+  for (int i = 0; i < 2000 && !raw->server_.is_running(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return std::unique_ptr<CameraEmulator>(new CameraEmulator(std::move(impl)));
+}
+
+CameraEmulator::~CameraEmulator() { Stop(); }
+
+void CameraEmulator::Stop() {
+  if (!impl_) return;
+  impl_->Stop();
+  if (impl_->thread_.joinable()) impl_->thread_.join();
+}
+
+void CameraEmulator::Wait() {
+  if (impl_ && impl_->thread_.joinable()) impl_->thread_.join();
+}
+
+int CameraEmulator::port() const { return impl_->port_; }
+const std::string& CameraEmulator::host() const { return impl_->options_.host; }
+
+CameraEmulator::Stats CameraEmulator::stats() const {
+  Stats s;
+  s.requests = impl_->requests_;
+  s.moves = impl_->moves_;
+  s.camera_time_s = impl_->camera_time_;
+  s.injected_failures = impl_->injected_;
+  s.auth_rejections = impl_->auth_rejections_;
+  s.frames_streamed = impl_->frames_streamed_;
+  s.stream_drops = impl_->stream_drops_;
+  return s;
+}
+
+}  // namespace plantshadow

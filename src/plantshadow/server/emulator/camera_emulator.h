@@ -1,0 +1,97 @@
+// CameraEmulator: serves a PtzCamera (the virtual camera) over the Axis VAPIX or
+// the ONVIF protocol on real HTTP (cpp-httplib), so the real drivers and third-
+// party clients can be tested against it.
+//
+// Contract:
+// - Listens on options.host (loopback by default) and options.port (0: a free
+//   port, see port()). Every request except ONVIF GetSystemDateAndTime needs the
+//   credentials when options.user is set: HTTP Digest (digest_auth.h) for VAPIX,
+//   the snapshot and the stream; for ONVIF SOAP either a valid WS-UsernameToken
+//   PasswordDigest (ws_security.h) or HTTP Digest. Wrong credentials: HTTP 401
+//   (a challenge) or, for a wrong WS-UsernameToken, HTTP 400 with ter:NotAuthorized.
+// - A move (VAPIX ptz.cgi, ONVIF AbsoluteMove) runs on the camera at once:
+//   MoveAbsolute, WaitUntilIdle, GrabFrame; the camera time dt that took is
+//   played back on the wall clock over time_scale * dt seconds: meanwhile the
+//   position moves linearly from the old to the new reading (ONVIF MoveStatus
+//   MOVING) and the stream and snapshots keep the frame from before the move;
+//   afterwards the new reading and the new frame. stats().camera_time_s sums the
+//   camera time simulated. Commands during a move end the previous one at once.
+// - Frames are JPEG (jpeg_quality) of the camera's GrabFrame() image; between
+//   moves the same frame is served again (no re-rendering).
+// - VAPIX: /axis-cgi/com/ptz.cgi (pan, tilt, zoom, speed, query=position|limits;
+//   a bad value answers 200 "Error: ..."), /axis-cgi/mjpg/video.cgi
+//   (multipart/x-mixed-replace at stream_fps), /axis-cgi/jpg/image.cgi.
+//   ONVIF (SOAP 1.2 on /onvif/device_service, /onvif/media_service,
+//   /onvif/ptz_service): GetSystemDateAndTime, GetCapabilities, GetServices,
+//   GetDeviceInformation, GetProfiles, GetVideoSources, GetSnapshotUri,
+//   GetConfigurations, GetConfigurationOptions, GetNodes, AbsoluteMove, GetStatus,
+//   Stop; snapshots on /onvif/snapshot.jpg. PanTilt spaces: PositionGenericSpace
+//   (the default; x, y in [-1, 1] over the camera's limits) and
+//   SphericalPositionSpaceDegrees; zoom PositionGenericSpace [0, 1].
+//   GetStatus reports in the space of the last AbsoluteMove.
+// - Faults: latency_ms before every reply; drop_stream_after N closes each stream
+//   connection after N frames; fail_every N answers every Nth request (stream
+//   excluded) with HTTP 500.
+// Not emulated: ONVIF nonce replay checks and Created freshness, event service,
+// RTSP; VAPIX parameters other than the ones above.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "plantshadow/camera/ptz_camera.h"
+#include "plantshadow/core/error.h"
+
+namespace plantshadow {
+
+struct CameraEmulatorOptions {
+  enum class Protocol { kVapix, kOnvif };
+  Protocol protocol = Protocol::kVapix;
+  std::string host = "127.0.0.1";
+  int port = 0;
+  double time_scale = 1.0;  // wall seconds per camera second of a move (0: instantaneous)
+  double latency_ms = 0;
+  int drop_stream_after = 0;  // 0: never
+  int fail_every = 0;         // 0: never
+  std::string user;           // empty: no authentication
+  std::string password;
+  double stream_fps = 25;
+  int jpeg_quality = 95;
+  Status Check() const;
+};
+
+Result<CameraEmulatorOptions::Protocol> ParseEmulatorProtocol(const std::string& name);
+
+class CameraEmulator {
+ public:
+  struct Stats {
+    long requests = 0;
+    long moves = 0;
+    double camera_time_s = 0;
+    long injected_failures = 0;
+    long auth_rejections = 0;
+    long frames_streamed = 0;
+    long stream_drops = 0;
+  };
+
+  // Starts serving `camera` (which must outlive the emulator) on a thread of its own.
+  static Result<std::unique_ptr<CameraEmulator>> Start(PtzCamera& camera, const CameraEmulatorOptions& options);
+  ~CameraEmulator();
+  CameraEmulator(const CameraEmulator&) = delete;
+  CameraEmulator& operator=(const CameraEmulator&) = delete;
+
+  int port() const;
+  const std::string& host() const;
+  Stats stats() const;
+  // Blocks until Stop() is called from another thread (or a signal handler's flag).
+  void Wait();
+  void Stop();
+
+  class Impl;
+
+ private:
+  explicit CameraEmulator(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace plantshadow
