@@ -179,6 +179,28 @@ TEST(PlantFile, EveryRuleRefusesWithFileLineAndField) {
   }
 }
 
+// Damaged files never crash: every single-line deletion and every truncation
+// either parses or gives a located parse error.
+TEST(PlantFile, DamagedFilesGiveErrorsNotCrashes) {
+  const std::string base = kBase;
+  std::vector<size_t> starts = {0};
+  for (size_t i = 0; i < base.size(); ++i)
+    if (base[i] == '\n') starts.push_back(i + 1);
+  int errors = 0;
+  for (size_t k = 0; k + 1 < starts.size(); ++k) {
+    const std::string deleted = base.substr(0, starts[k]) + base.substr(starts[k + 1]);
+    const std::string truncated = base.substr(0, starts[k]) + base.substr(starts[k], (starts[k + 1] - starts[k]) / 2);
+    for (const auto& text : {deleted, truncated}) {
+      auto plant = ParsePlantYaml(text, "t.yaml");
+      if (!plant.ok()) {
+        ++errors;
+        EXPECT_THAT(plant.error().message, ::testing::StartsWith("t.yaml")) << text;
+      }
+    }
+  }
+  EXPECT_GT(errors, 40);  // most damage is detected
+}
+
 TEST(PlantFile, EmptyAndNonMappingDocumentsAreRefused) {
   EXPECT_THAT(ParseError(""), HasSubstr("t.yaml: (document): expected a plant description, got an empty file"));
   EXPECT_THAT(ParseError("- 1\n- 2\n"), HasSubstr("t.yaml:1: : expected a mapping"));
@@ -445,6 +467,30 @@ TEST(PlantFile, ModelUnitsByNameOrNumber) {
   EXPECT_THAT(units("furlong").error().message,
               HasSubstr("t.yaml:31: facilities[1].model.units: expected a number (the model's unit in metres) or m, cm, mm, in, ft, got \"furlong\""));
   EXPECT_THAT(units("-1").error().message, HasSubstr("facilities[1].model.units: expected m, cm, mm, in, ft or the model's unit in metres (> 0)"));
+}
+
+// docs/plant-file.md's complete example is a valid plant file with the values it documents.
+TEST(PlantFile, DocumentedExampleParses) {
+  auto doc = ReadFile(std::string(PLANTSHADOW_SOURCE_DIR) + "/docs/plant-file.md");
+  ASSERT_TRUE(doc.ok()) << doc.error().ToString();
+  const size_t begin = doc->find("```yaml\n");
+  ASSERT_NE(begin, std::string::npos);
+  const size_t end = doc->find("```", begin + 8);
+  ASSERT_NE(end, std::string::npos);
+  auto plant = ParsePlantYaml(doc->substr(begin + 8, end - begin - 8), "plant-file.md");
+  ASSERT_TRUE(plant.ok()) << plant.error().ToString();
+  EXPECT_TRUE(ValidateScene(*plant).ok());
+  const SimulationSpec& sim = *plant->simulation;
+  // The documented values are the defaults.
+  const MechanicsModel m;
+  EXPECT_EQ(sim.mechanics.tilt_error_offset_deg, m.tilt_error_offset_deg);
+  EXPECT_EQ(sim.mechanics.stream_latency_s, m.stream_latency_s);
+  EXPECT_EQ(sim.mechanics.acceleration_deg_s2, m.acceleration_deg_s2);
+  const ImagingModel i;
+  EXPECT_EQ(sim.imaging.hfov_wide_deg, i.hfov_wide_deg);
+  EXPECT_EQ(sim.imaging.jpeg_quality, i.jpeg_quality);
+  EXPECT_EQ(plant->facilities.at(0).shape.origin, Eigen::Vector3d(2.0, 0, 0));
+  EXPECT_EQ(sim.landmark_true_position.at("LW1"), Eigen::Vector3d(0.0, 5.012, 3.0));
 }
 
 TEST(PlantFile, TagFamilies) {
