@@ -204,3 +204,27 @@ TEST(CameraEmulatorTest, NobodyListeningIsATimeoutNamingTheStep) {
 
 }  // namespace
 }  // namespace plantshadow
+
+namespace plantshadow {
+namespace {
+
+// The third-party npm client `onvif` 0.8.x against the emulator. The test installs
+// the package itself (npm install in tests/node/onvif); if npm fails, the test fails.
+TEST(CameraEmulatorTest, NpmOnvifClientConnectsMovesAndSeesTheNewPosition) {
+  const std::string dir = std::string(PLANTSHADOW_SOURCE_DIR) + "/tests/node/onvif";
+  const std::string install = "cd '" + dir + "' && timeout 180 npm install --no-audit --no-fund --silent > /dev/null 2>&1";
+  ASSERT_EQ(std::system(install.c_str()), 0) << "npm install of the onvif package failed in " << dir;
+  auto served = MakeSim();
+  auto emulator = StartEmulator(*served, CameraEmulatorOptions::Protocol::kOnvif);
+  const std::string run = "cd '" + dir + "' && PLANTSHADOW_CAMERA_PASSWORD='" + std::string(kPassword) +
+                          "' timeout 30 node check_emulator.js " + std::to_string(emulator->port()) + " " + kUser;
+  EXPECT_EQ(std::system(run.c_str()), 0) << "the npm onvif client did not see the move (see its output above)";
+  EXPECT_EQ(emulator->stats().moves, 1);
+  auto position = served->GetPosition();
+  ASSERT_TRUE(position.ok());
+  EXPECT_NEAR(RadToDeg(position->pan), 90.0, 0.006);    // x = 0.5 over -180..180
+  EXPECT_NEAR(RadToDeg(position->tilt), -67.5, 0.006);  // y = -0.5 over -90..0
+}
+
+}  // namespace
+}  // namespace plantshadow

@@ -1,0 +1,99 @@
+// `plantshadow camera-sim`: serves the virtual camera of a plant over VAPIX or
+// ONVIF on HTTP (server/emulator/camera_emulator.h), for the real drivers and
+// third-party clients. Listens on loopback unless --listen names another address.
+// The password comes from PLANTSHADOW_CAMERA_PASSWORD, never from the command line.
+#include <atomic>
+#include <csignal>
+#include <cstdlib>
+#include <iostream>
+#include <thread>
+
+#include "command.h"
+#include "plantshadow/camera/sim/sim_ptz_camera.h"
+#include "plantshadow/plant/plant_file.h"
+#include "plantshadow/plant/scenarios.h"
+#include "plantshadow/server/emulator/camera_emulator.h"
+
+namespace plantshadow::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+void OnSignal(int) { g_stop = true; }
+
+struct CameraSimArgs {
+  std::string scenario;
+  std::string plant_file;
+  std::string protocol = "vapix";
+  std::string listen = "127.0.0.1:8080";
+  std::string user;
+  double time_scale = 1.0;
+  double latency_ms = 0;
+  int drop_stream_after = 0;
+  int fail_every = 0;
+  double fps = 25;
+};
+
+RunFn SetupCameraSim(CLI::App& sub) {
+  auto args = std::make_shared<CameraSimArgs>();
+  sub.add_option("--scenario", args->scenario, "Built-in scenario whose virtual camera is served");
+  sub.add_option("--plant", args->plant_file, "Plant file (with a simulation section) whose virtual camera is served");
+  sub.add_option("--protocol", args->protocol, "vapix or onvif")->capture_default_str();
+  sub.add_option("--listen", args->listen, "HOST:PORT (loopback by default)")->capture_default_str();
+  sub.add_option("--user", args->user, "Require this user (password from PLANTSHADOW_CAMERA_PASSWORD)");
+  sub.add_option("--time-scale", args->time_scale, "Wall seconds per simulated camera second of a move")
+      ->capture_default_str();
+  sub.add_option("--latency-ms", args->latency_ms, "Added latency per request")->capture_default_str();
+  sub.add_option("--drop-stream-after", args->drop_stream_after, "Drop each MJPEG connection after N frames (0 never)");
+  sub.add_option("--fail-every", args->fail_every, "Answer every Nth request with HTTP 500 (0 never)");
+  sub.add_option("--fps", args->fps, "MJPEG stream frame rate")->capture_default_str();
+  return [args]() -> int {
+    if (args->scenario.empty() == args->plant_file.empty()) return Fail("camera-sim: give exactly one of --scenario or --plant");
+    auto plant = args->scenario.empty() ? LoadPlantFile(args->plant_file) : LoadScenario(args->scenario);
+    if (!plant.ok()) return Fail(plant.error().ToString());
+    auto camera = SimPtzCamera::Create(*plant);
+    if (!camera.ok()) return Fail(camera.error().ToString());
+    auto protocol = ParseEmulatorProtocol(args->protocol);
+    if (!protocol.ok()) return Fail(protocol.error().ToString());
+    CameraEmulatorOptions options;
+    options.protocol = *protocol;
+    const std::size_t colon = args->listen.rfind(':');
+    if (colon == std::string::npos) return Fail("--listen '" + args->listen + "': expected HOST:PORT");
+    options.host = args->listen.substr(0, colon);
+    if (options.host.size() > 2 && options.host.front() == '[') options.host = options.host.substr(1, options.host.size() - 2);
+    try {
+      options.port = std::stoi(args->listen.substr(colon + 1));
+    } catch (...) {
+      return Fail("--listen '" + args->listen + "': the port is not a number");
+    }
+    options.time_scale = args->time_scale;
+    options.latency_ms = args->latency_ms;
+    options.drop_stream_after = args->drop_stream_after;
+    options.fail_every = args->fail_every;
+    options.stream_fps = args->fps;
+    options.user = args->user;
+    if (!args->user.empty()) {
+      const char* pw = std::getenv("PLANTSHADOW_CAMERA_PASSWORD");
+      options.password = pw != nullptr ? pw : "";
+    }
+    auto emulator = CameraEmulator::Start(**camera, options);
+    if (!emulator.ok()) return Fail(emulator.error().ToString());
+    std::signal(SIGINT, OnSignal);
+    std::signal(SIGTERM, OnSignal);
+    // One line on stdout that scripts can read: the address actually bound.
+    std::cout << "camera-sim: serving " << (*camera)->Describe() << " over " << args->protocol << " on http://"
+              << (*emulator)->host() << ":" << (*emulator)->port() << std::endl;
+    while (!g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const CameraEmulator::Stats stats = (*emulator)->stats();
+    (*emulator)->Stop();
+    std::cerr << "camera-sim: " << stats.requests << " requests, " << stats.moves << " moves, "
+              << stats.camera_time_s << " s of camera time simulated\n";
+    return 0;
+  };
+}
+
+}  // namespace
+
+PLANTSHADOW_COMMAND(camera_sim, "camera-sim", "Serve the virtual camera over VAPIX or ONVIF (protocol emulator)",
+                    SetupCameraSim);
+
+}  // namespace plantshadow::cli
