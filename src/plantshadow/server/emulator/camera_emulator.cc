@@ -594,6 +594,7 @@ std::string CameraEmulator::Impl::SoapAction(const std::string& action, pugi::xm
 Status CameraEmulator::Impl::Init() {
   PS_RETURN_IF_ERROR(GrabInitialFrame());
   server_.set_keep_alive_max_count(100000);
+  server_.set_tcp_nodelay(true);  // no Nagle delay on small replies (loopback overhead)
   server_.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     const long n = ++requests_;
     if (options_.latency_ms > 0) {
