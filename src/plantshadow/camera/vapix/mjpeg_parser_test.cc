@@ -103,5 +103,44 @@ TEST(MjpegParser, TruncatedStreamKeepsCompletePartsAndBoundedMemory) {
   EXPECT_EQ(garbage.skipped_bytes() + garbage.buffered_bytes(), 1000000u);
 }
 
+// The bounded fuzz run of `make test` (the long one: fuzz/run_mjpeg_fuzzer.sh,
+// libFuzzer): a few thousand random mutations (byte flips, cuts, insertions of
+// delimiters and headers) of well-formed streams, fed in random chunk sizes.
+TEST(MjpegParser, SurvivesRandomMutationsWithBoundedMemory) {
+  std::mt19937 rng(20231108);
+  MjpegParserOptions options;
+  options.max_part_bytes = 2000;
+  options.max_header_bytes = 128;
+  const std::string pieces[] = {"--q\r\n", "Content-Length: ", "99999999999999", "\r\n\r\n", "\n\n", "--q--",
+                                "Content-Type: image/jpeg\r\n", "\r\n"};
+  long parts = 0;
+  for (int run = 0; run < 3000; ++run) {
+    std::string stream;
+    for (int k = 0; k < 3; ++k) stream += Part("q", Body(rng, rng() % 1500), rng() % 2 == 0);
+    const int mutations = static_cast<int>(rng() % 8);
+    for (int m = 0; m < mutations && !stream.empty(); ++m) {
+      const std::size_t at = rng() % stream.size();
+      switch (rng() % 4) {
+        case 0: stream[at] = static_cast<char>(rng() & 0xff); break;
+        case 1: stream.resize(at); break;
+        case 2: stream.insert(at, pieces[rng() % 8]); break;
+        default: stream.erase(at, rng() % 50); break;
+      }
+    }
+    MjpegParser parser("q", options);
+    std::size_t pos = 0;
+    while (pos < stream.size()) {
+      const std::size_t n = std::min<std::size_t>(1 + rng() % 700, stream.size() - pos);
+      for (const auto& part : parser.Feed(std::string_view(stream).substr(pos, n))) {
+        ASSERT_LE(part.data.size(), options.max_part_bytes);
+        ++parts;
+      }
+      ASSERT_LE(parser.buffered_bytes(), options.max_part_bytes + options.max_header_bytes + 800);
+      pos += n;
+    }
+  }
+  EXPECT_GT(parts, 3000);  // most mutated streams still yield their intact parts
+}
+
 }  // namespace
 }  // namespace plantshadow
