@@ -1,0 +1,54 @@
+// CameraProfile: what plantshadow knows of one camera's optics and mechanics —
+// the zoom -> intrinsics model, the axis correction (Eq. 23, offsets, the
+// tilt-axis offset), the backlash of each axis and the repeatability at the
+// approach speed. Written by `plantshadow calibrate`, read by `capture`.
+//
+// The default (DefaultCameraProfile) is the paper's published calibration of
+// the Axis M5525-E (Hermann et al. 2023, section 4.1: Eq. 23, tilt-axis offset
+// 0.06 deg, pan backlash 0.04 deg, 0.02 deg repeatability range at 1 % speed,
+// 0.01 deg readout) with the datasheet field of view; the paper gives no tilt
+// backlash, so the default has none — a calibration measures it.
+//
+// YAML (angles in degrees, keys say so; docs/cameras.md):
+//   model: Axis M5525-E
+//   zoom: {hfov_wide_deg: 59.2, hfov_tele_deg: 6.0, width: 1920, height: 1080, min_zoom: 1, max_zoom: 9999}
+//     or zoom: {table: [{zoom, fx, fy, cx, cy, k1, k2}, ...], width: 1920, height: 1080}
+//   axes: {tilt_slope, tilt_bias_deg, tilt_offset_deg, pan_offset_deg, tilt_axis_offset_deg}
+//   backlash: {pan_deg, tilt_deg}
+//   repeatability: {range_at_approach_speed_deg, readout_resolution_deg}
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "plantshadow/camera/zoom_model.h"
+#include "plantshadow/core/error.h"
+#include "plantshadow/geometry/axis_correction.h"
+
+namespace plantshadow {
+
+struct CameraProfile {
+  std::string model = "Axis M5525-E";
+  ZoomModel zoom = ZoomModel::AxisM5525E();
+  AxisCorrection axes = AxisCorrection::Paper();
+  double pan_backlash = 0.0;   // radians between the two directions
+  double tilt_backlash = 0.0;
+  double repeatability_range = 0.0;  // radians, at the approach speed
+  double readout_resolution = 0.0;   // radians
+
+  // The correction for readings taken after a move toward increasing pan and
+  // tilt (the scan's approach): the axes lag by half their backlash.
+  AxisCorrection ApproachCorrection() const;
+  // σ of one reading: the uniform repeatability range and readout step, sqrt((R² + q²) / 12).
+  double ReadingSigma() const;
+  Status Check() const;
+};
+
+CameraProfile DefaultCameraProfile();
+
+Result<CameraProfile> ParseCameraProfileYaml(const std::string& text, const std::string& source);
+Result<CameraProfile> LoadCameraProfile(const std::filesystem::path& path);
+std::string ToCameraProfileYaml(const CameraProfile& profile);
+Status SaveCameraProfile(const std::filesystem::path& path, const CameraProfile& profile);
+
+}  // namespace plantshadow

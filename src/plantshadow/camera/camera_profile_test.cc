@@ -1,0 +1,60 @@
+#include "plantshadow/camera/camera_profile.h"
+
+#include <gtest/gtest.h>
+
+#include "plantshadow/core/units.h"
+
+namespace plantshadow {
+namespace {
+
+TEST(CameraProfile, DefaultIsThePapersCalibration) {
+  const CameraProfile p = DefaultCameraProfile();
+  EXPECT_TRUE(p.Check().ok());
+  EXPECT_DOUBLE_EQ(p.axes.tilt_slope, 0.0132);
+  EXPECT_NEAR(RadToDeg(p.axes.tilt_bias), 1.241, 1e-12);
+  EXPECT_NEAR(RadToDeg(p.ReadingSigma()), std::sqrt((0.02 * 0.02 + 0.01 * 0.01) / 12.0), 1e-12);
+  // Approached from below, the axes lag by half the backlash.
+  EXPECT_NEAR(RadToDeg(p.ApproachCorrection().pan_offset), -0.02, 1e-12);
+}
+
+TEST(CameraProfile, YamlRoundTripBothZoomForms) {
+  CameraProfile p = DefaultCameraProfile();
+  p.tilt_backlash = DegToRad(0.013);
+  p.axes.pan_offset = DegToRad(-0.37);
+  auto back = ParseCameraProfileYaml(ToCameraProfileYaml(p), "profile.yaml");
+  ASSERT_TRUE(back.ok()) << back.error().ToString();
+  EXPECT_NEAR(back->tilt_backlash, p.tilt_backlash, 1e-15);
+  EXPECT_NEAR(back->axes.pan_offset, p.axes.pan_offset, 1e-15);
+  EXPECT_NEAR(back->zoom.IntrinsicsAt(4321).fx, p.zoom.IntrinsicsAt(4321).fx, 1e-9);
+
+  auto table = ZoomModel::FromTable({{1, {1500, 1500, 950, 540, -0.02, 0, 1920, 1080}},
+                                     {9999, {17000, 17050, 961, 538, 0, 0, 1920, 1080}}});
+  ASSERT_TRUE(table.ok());
+  p.zoom = *table;
+  auto back2 = ParseCameraProfileYaml(ToCameraProfileYaml(p), "profile.yaml");
+  ASSERT_TRUE(back2.ok()) << back2.error().ToString();
+  EXPECT_TRUE(back2->zoom.is_table());
+  EXPECT_NEAR(back2->zoom.IntrinsicsAt(5000).fy, p.zoom.IntrinsicsAt(5000).fy, 1e-9);
+  EXPECT_NEAR(back2->zoom.IntrinsicsAt(1).k1, -0.02, 1e-15);
+}
+
+TEST(CameraProfile, ErrorsNameFileLineAndField) {
+  const std::string text =
+      "model: x\n"
+      "zoom: {hfov_wide_deg: 59.2, hfov_tele_deg: 6}\n"
+      "backlash:\n"
+      "  pan_deg: \"0.04 deg\"\n";
+  auto bad = ParseCameraProfileYaml(text, "cam.yaml");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().message.rfind("cam.yaml:4: backlash.pan_deg: expected a number in degrees", 0), 0u)
+      << bad.error().message;
+  auto unknown = ParseCameraProfileYaml("model: x\nzoom: {hfov_wide_deg: 59.2, hfov_tele_deg: 6}\nspeed: 3\n", "c.yaml");
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_NE(unknown.error().message.find("c.yaml:3: speed: unknown key"), std::string::npos) << unknown.error().message;
+  auto missing = ParseCameraProfileYaml("model: x\n", "m.yaml");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().message.find("zoom: missing"), std::string::npos) << missing.error().message;
+}
+
+}  // namespace
+}  // namespace plantshadow
