@@ -1,0 +1,305 @@
+#include "plantshadow/export/automationml.h"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+#include <pugixml.hpp>
+
+#include "plantshadow/core/units.h"
+
+namespace plantshadow {
+namespace {
+
+constexpr const char* kFrameType = "AutomationMLBaseAttributeTypeLib/Frame";
+constexpr const char* kColladaInterface =
+    "AutomationMLInterfaceClassLib/AutomationMLBaseInterface/ExternalDataConnector/COLLADAInterface";
+
+std::string Shortest(double v) {
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
+pugi::xml_node AddAttribute(pugi::xml_node parent, const char* name, const char* type, const std::string& value,
+                            const char* unit = nullptr) {
+  pugi::xml_node a = parent.append_child("Attribute");
+  a.append_attribute("Name") = name;
+  if (unit) a.append_attribute("Unit") = unit;
+  if (type) a.append_attribute("AttributeDataType") = type;
+  a.append_child("Value").text().set(value.c_str());
+  return a;
+}
+
+void AddDouble(pugi::xml_node parent, const char* name, double v, const char* unit) {
+  AddAttribute(parent, name, "xs:double", Shortest(v), unit);
+}
+
+void AddFrame(pugi::xml_node parent, const Eigen::Vector3d& t, const Eigen::Vector3d& angles_deg) {
+  pugi::xml_node f = parent.append_child("Attribute");
+  f.append_attribute("Name") = "Frame";
+  f.append_attribute("RefAttributeType") = kFrameType;
+  const char* names[6] = {"x", "y", "z", "rx", "ry", "rz"};
+  for (int i = 0; i < 3; ++i) AddDouble(f, names[i], t[i], "m");
+  for (int i = 0; i < 3; ++i) AddDouble(f, names[3 + i], angles_deg[i], "deg");
+}
+
+pugi::xml_node AddElement(pugi::xml_node parent, const std::string& name, const std::string& id) {
+  pugi::xml_node e = parent.append_child("InternalElement");
+  e.append_attribute("Name") = name.c_str();
+  e.append_attribute("ID") = id.c_str();
+  return e;
+}
+
+void AddRole(pugi::xml_node element, const char* role) {
+  element.append_child("RoleRequirements").append_attribute("RefBaseRoleClassPath") = role;
+}
+
+void AddLibraries(pugi::xml_node root) {
+  pugi::xml_node icl = root.append_child("InterfaceClassLib");
+  icl.append_attribute("Name") = "AutomationMLInterfaceClassLib";
+  icl.append_child("Version").text().set("2.10.0");
+  pugi::xml_node base = icl.append_child("InterfaceClass");
+  base.append_attribute("Name") = "AutomationMLBaseInterface";
+  pugi::xml_node edc = base.append_child("InterfaceClass");
+  edc.append_attribute("Name") = "ExternalDataConnector";
+  edc.append_attribute("RefBaseClassPath") = "AutomationMLInterfaceClassLib/AutomationMLBaseInterface";
+  AddAttribute(edc, "refURI", "xs:anyURI", "");
+  pugi::xml_node collada = edc.append_child("InterfaceClass");
+  collada.append_attribute("Name") = "COLLADAInterface";
+  collada.append_attribute("RefBaseClassPath") =
+      "AutomationMLInterfaceClassLib/AutomationMLBaseInterface/ExternalDataConnector";
+  AddAttribute(collada, "refURI", "xs:anyURI", "");
+  AddAttribute(collada, "refType", "xs:string", "explicit");
+
+  pugi::xml_node rcl = root.append_child("RoleClassLib");
+  rcl.append_attribute("Name") = "AutomationMLBaseRoleClassLib";
+  rcl.append_child("Version").text().set("2.10.0");
+  pugi::xml_node role = rcl.append_child("RoleClass");
+  role.append_attribute("Name") = "AutomationMLBaseRole";
+  pugi::xml_node resource = role.append_child("RoleClass");
+  resource.append_attribute("Name") = "Resource";
+  resource.append_attribute("RefBaseClassPath") = "AutomationMLBaseRoleClassLib/AutomationMLBaseRole";
+
+  pugi::xml_node atl = root.append_child("AttributeTypeLib");
+  atl.append_attribute("Name") = "AutomationMLBaseAttributeTypeLib";
+  atl.append_child("Version").text().set("2.10.0");
+  pugi::xml_node frame = atl.append_child("AttributeType");
+  frame.append_attribute("Name") = "Frame";
+  const char* names[6] = {"x", "y", "z", "rx", "ry", "rz"};
+  for (int i = 0; i < 6; ++i) {
+    pugi::xml_node a = frame.append_child("Attribute");
+    a.append_attribute("Name") = names[i];
+    a.append_attribute("Unit") = i < 3 ? "m" : "deg";
+    a.append_attribute("AttributeDataType") = "xs:double";
+    a.append_child("DefaultValue").text().set("0");
+  }
+}
+
+}  // namespace
+
+Eigen::Vector3d FrameAnglesDeg(const Eigen::Matrix3d& r) {
+  // R = Rz(c) Ry(b) Rx(a): R20 = -sin b, R21 = cos b sin a, R22 = cos b cos a, R10 = sin c cos b, R00 = cos c cos b.
+  const double b = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
+  double a = 0.0;
+  double c = 0.0;
+  if (std::abs(r(2, 0)) < 1.0 - 1e-12) {
+    a = std::atan2(r(2, 1), r(2, 2));
+    c = std::atan2(r(1, 0), r(0, 0));
+  } else {  // gimbal lock: put everything into c
+    c = std::atan2(-r(0, 1), r(1, 1));
+  }
+  return {RadToDeg(a), RadToDeg(b), RadToDeg(c)};
+}
+
+Eigen::Matrix3d RotationFromFrameAnglesDeg(const Eigen::Vector3d& a) {
+  return RotZ(DegToRad(a.z())) * RotY(DegToRad(a.y())) * RotX(DegToRad(a.x()));
+}
+
+Status AutomationMLOptions::Check() const {
+  if (file_name.empty()) return MakeError(ErrorCode::kInvalidArgument, "AutomationML file_name: expected a name");
+  return Status::Ok();
+}
+
+std::string RenderAutomationML(const Plant& plant, const Shadow& shadow, const AutomationMLOptions& options) {
+  pugi::xml_document doc;
+  auto decl = doc.append_child(pugi::node_declaration);
+  decl.append_attribute("version") = "1.0";
+  decl.append_attribute("encoding") = "utf-8";
+  pugi::xml_node root = doc.append_child("CAEXFile");
+  root.append_attribute("xmlns") = "http://www.dke.de/CAEX";
+  root.append_attribute("xmlns:xsi") = "http://www.w3.org/2001/XMLSchema-instance";
+  root.append_attribute("SchemaVersion") = "3.0";
+  root.append_attribute("FileName") = options.file_name.c_str();
+  root.append_child("SuperiorStandardVersion").text().set("AutomationML 2.10");
+  pugi::xml_node info = root.append_child("SourceDocumentInformation");
+  info.append_attribute("OriginName") = "plantshadow";
+  info.append_attribute("OriginID") = "plantshadow";
+  info.append_attribute("OriginVersion") = "0.1.0";
+  // xs:dateTime; a Shadow without a time gets the epoch rather than an invalid file.
+  const std::string when = shadow.captured_at.empty() ? "1970-01-01T00:00:00Z" : shadow.captured_at;
+  info.append_attribute("LastWritingDateTime") = when.c_str();
+  info.append_attribute("OriginProjectTitle") = plant.name.c_str();
+
+  pugi::xml_node ih = root.append_child("InstanceHierarchy");
+  ih.append_attribute("Name") = (plant.name.empty() ? std::string("plant") : plant.name).c_str();
+
+  pugi::xml_node hall = AddElement(ih, plant.hall_name.empty() ? "Hall" : plant.hall_name, "plantshadow:hall");
+  AddDouble(hall, "Length", plant.hall.length, "m");
+  AddDouble(hall, "Width", plant.hall.width, "m");
+  AddDouble(hall, "Height", plant.hall.height, "m");
+  AddFrame(hall, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+
+  for (const FacilityResult& f : shadow.facilities) {
+    if (!f.found) continue;
+    pugi::xml_node e = AddElement(ih, f.name.empty() ? f.id : f.name, "plantshadow:facility:" + f.id);
+    AddAttribute(e, "FacilityId", "xs:string", f.id);
+    AddAttribute(e, "Kind", "xs:string", f.kind);
+    AddAttribute(e, "TagId", "xs:int", std::to_string(f.tag_id));
+    AddFrame(e, f.plant_from_facility.position, Eigen::Vector3d(0.0, 0.0, RadToDeg(f.plant_from_facility.yaw)));
+    AddDouble(e, "SigmaX", f.SigmaX(), "m");
+    AddDouble(e, "SigmaY", f.SigmaY(), "m");
+    AddDouble(e, "SigmaYaw", RadToDeg(f.SigmaYaw()), "deg");
+    AddAttribute(e, "Observations", "xs:int", std::to_string(f.observations));
+    auto uri = options.geometry_uri_of_facility.find(f.id);
+    if (uri != options.geometry_uri_of_facility.end()) {
+      pugi::xml_node ei = e.append_child("ExternalInterface");
+      ei.append_attribute("Name") = "Geometry";
+      ei.append_attribute("ID") = ("plantshadow:facility:" + f.id + ":geometry").c_str();
+      ei.append_attribute("RefBaseClassPath") = kColladaInterface;
+      AddAttribute(ei, "refURI", "xs:anyURI", uri->second);
+      AddAttribute(ei, "refType", "xs:string", "explicit");
+    }
+    AddRole(e, "AutomationMLBaseRoleClassLib/AutomationMLBaseRole/Resource");
+  }
+
+  for (const Landmark& l : plant.landmarks) {
+    pugi::xml_node e = AddElement(ih, "Landmark " + l.id, "plantshadow:landmark:" + l.id);
+    AddAttribute(e, "LandmarkId", "xs:string", l.id);
+    AddAttribute(e, "TagId", "xs:int", std::to_string(l.tag_id));
+    AddFrame(e, l.position, FrameAnglesDeg(l.plant_from_tag_rotation));
+    AddDouble(e, "SurveySigma", l.survey_sigma, "m");
+    bool found = false;
+    bool rejected = false;
+    for (const LandmarkResult& r : shadow.landmarks) {
+      if (r.id == l.id) {
+        found = r.found;
+        rejected = r.rejected;
+      }
+    }
+    AddAttribute(e, "Found", "xs:boolean", found ? "true" : "false");
+    AddAttribute(e, "Rejected", "xs:boolean", rejected ? "true" : "false");
+  }
+
+  pugi::xml_node cam = AddElement(ih, "Camera", "plantshadow:camera");
+  AddAttribute(cam, "Device", "xs:string", shadow.camera);
+  AddFrame(cam, shadow.plant_from_camera.translation, FrameAnglesDeg(shadow.plant_from_camera.RotationMatrix()));
+
+  AddLibraries(root);
+  std::ostringstream out;
+  doc.save(out, "  ", pugi::format_default, pugi::encoding_utf8);
+  return out.str();
+}
+
+namespace {
+
+class AmlReader {
+ public:
+  explicit AmlReader(std::string source) : source_(std::move(source)) {}
+
+  std::optional<Error> error;
+
+  void Fail(const std::string& where, const std::string& what) {
+    if (!error) error = MakeError(ErrorCode::kParse, source_ + ": " + where + ": " + what);
+  }
+  pugi::xml_node Attr(pugi::xml_node parent, const char* name) {
+    return parent.find_child_by_attribute("Attribute", "Name", name);
+  }
+  std::optional<std::string> Text(pugi::xml_node parent, const char* name, const std::string& where) {
+    pugi::xml_node a = Attr(parent, name);
+    if (!a) {
+      Fail(where, std::string("missing Attribute ") + name);
+      return std::nullopt;
+    }
+    return std::string(a.child("Value").text().as_string());
+  }
+  double Number(pugi::xml_node parent, const char* name, const std::string& where) {
+    auto t = Text(parent, name, where);
+    if (!t) return 0.0;
+    double v = 0.0;
+    const char* b = t->data();
+    const char* e = b + t->size();
+    auto r = std::from_chars(b, e, v);
+    if (r.ec != std::errc() || r.ptr != e || !std::isfinite(v)) {
+      Fail(where + "/" + name, "expected a finite number, got '" + *t + "'");
+      return 0.0;
+    }
+    return v;
+  }
+
+ private:
+  std::string source_;
+};
+
+}  // namespace
+
+Result<AmlLayout> ReadAutomationML(const std::string& text, const std::string& source) {
+  pugi::xml_document doc;
+  pugi::xml_parse_result parsed = doc.load_buffer(text.data(), text.size());
+  if (!parsed) {
+    return MakeError(ErrorCode::kParse, source + ": not XML: " + parsed.description() + " at byte " +
+                                            std::to_string(parsed.offset));
+  }
+  pugi::xml_node root = doc.child("CAEXFile");
+  if (!root) return MakeError(ErrorCode::kParse, source + ": expected a CAEXFile root element");
+  pugi::xml_node ih = root.child("InstanceHierarchy");
+  if (!ih) return MakeError(ErrorCode::kParse, source + ": expected an InstanceHierarchy");
+  AmlReader r(source);
+  AmlLayout layout;
+  layout.plant_name = ih.attribute("Name").as_string();
+  int index = 0;
+  for (pugi::xml_node e : ih.children("InternalElement")) {
+    const std::string where = "InstanceHierarchy/InternalElement[" + std::to_string(index++) + "] (" +
+                              e.attribute("Name").as_string() + ")";
+    pugi::xml_node frame = r.Attr(e, "Frame");
+    if (r.Attr(e, "FacilityId")) {
+      AmlFacility f;
+      f.id = *r.Text(e, "FacilityId", where);
+      f.name = e.attribute("Name").as_string();
+      if (auto k = r.Text(e, "Kind", where)) f.kind = *k;
+      f.tag_id = static_cast<int>(r.Number(e, "TagId", where));
+      if (!frame) {
+        r.Fail(where, "missing Attribute Frame");
+        break;
+      }
+      const std::string fw = where + "/Frame";
+      f.plant_from_facility.position = {r.Number(frame, "x", fw), r.Number(frame, "y", fw), r.Number(frame, "z", fw)};
+      const double rx = r.Number(frame, "rx", fw);
+      const double ry = r.Number(frame, "ry", fw);
+      if (!r.error && (rx != 0.0 || ry != 0.0)) {
+        r.Fail(fw, "expected a facility standing on the floor (rx = ry = 0), got rx " + std::to_string(rx) +
+                       ", ry " + std::to_string(ry));
+      }
+      f.plant_from_facility.yaw = DegToRad(r.Number(frame, "rz", fw));
+      f.sigma_x = r.Number(e, "SigmaX", where);
+      f.sigma_y = r.Number(e, "SigmaY", where);
+      f.sigma_yaw = DegToRad(r.Number(e, "SigmaYaw", where));
+      for (pugi::xml_node ei : e.children("ExternalInterface")) {
+        if (std::string(ei.attribute("RefBaseClassPath").as_string()) == kColladaInterface) {
+          if (auto u = r.Text(ei, "refURI", where + "/ExternalInterface")) f.geometry_uri = *u;
+        }
+      }
+      layout.facilities.push_back(std::move(f));
+    } else if (std::string(e.attribute("ID").as_string()) == "plantshadow:camera" && frame) {
+      const std::string fw = where + "/Frame";
+      const Eigen::Vector3d t(r.Number(frame, "x", fw), r.Number(frame, "y", fw), r.Number(frame, "z", fw));
+      const Eigen::Vector3d a(r.Number(frame, "rx", fw), r.Number(frame, "ry", fw), r.Number(frame, "rz", fw));
+      layout.plant_from_camera = Rigid3d(RotationFromFrameAnglesDeg(a), t);
+    }
+    if (r.error) break;
+  }
+  if (r.error) return *r.error;
+  return layout;
+}
+
+}  // namespace plantshadow

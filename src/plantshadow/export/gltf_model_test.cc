@@ -1,0 +1,95 @@
+#include "plantshadow/export/gltf_model.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstring>
+
+#include <nlohmann/json.hpp>
+
+#include "plantshadow/export/exporter.h"
+#include "plantshadow/export/export_test_util.h"
+
+namespace plantshadow {
+namespace {
+
+int Run(const std::string& cmd, std::string* output) {
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (p == nullptr) return -1;
+  char buf[1024];
+  while (std::fgets(buf, sizeof(buf), p)) *output += buf;
+  const int status = ::pclose(p);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// The Khronos validator (tests/node); installs it with npm on first use.
+// Any trouble (no node, no npm, no network) fails the test: never a silent pass.
+void ExpectValidGlb(const std::filesystem::path& glb) {
+  const auto node_dir = testing::SourceDir() / "tests" / "node";
+  if (!std::filesystem::exists(node_dir / "node_modules" / "gltf-validator")) {
+    std::string out;
+    const int rc = Run("cd '" + node_dir.string() + "' && npm ci --no-audit --no-fund", &out);
+    ASSERT_EQ(rc, 0) << "npm ci of the glTF validator failed (is npm installed and the registry reachable?):\n" << out;
+  }
+  std::string out;
+  const int rc = Run("node '" + (node_dir / "validate_gltf.js").string() + "' '" + glb.string() + "'", &out);
+  ASSERT_NE(rc, 2) << "the validator did not run:\n" << out;
+  const auto line = out.find('{');
+  ASSERT_NE(line, std::string::npos) << out;
+  const auto report = nlohmann::json::parse(out.substr(line), nullptr, false);
+  ASSERT_FALSE(report.is_discarded()) << out;
+  EXPECT_EQ(report["errors"], 0) << out;
+  EXPECT_EQ(report["warnings"], 0) << out;
+  EXPECT_EQ(rc, 0) << out;
+}
+
+TEST(GltfModelTest, KhronosValidatorReportsNoErrorsOrWarnings) {
+  Plant plant;
+  Shadow shadow;
+  testing::SmallPlant(&plant, &shadow);
+  const auto dir = testing::TempDir("glb");
+  ExportOptions options;
+  options.formats = {ExportFormat::kGlb};
+  options.model_dir = testing::ModelsDir();
+  ASSERT_TRUE(ExportShadow(plant, shadow, options, dir).ok());
+  ExpectValidGlb(dir / "layout.glb");
+}
+
+TEST(GltfModelTest, HoldsFacilitiesAtTheirPosesWithIdsInExtras) {
+  Plant plant;
+  Shadow shadow;
+  testing::SmallPlant(&plant, &shadow);
+  auto meshes = FacilityMeshes::Load(plant, testing::ModelsDir());
+  ASSERT_TRUE(meshes.ok()) << meshes.error().ToString();
+  auto glb = RenderGlb(plant, shadow, *meshes, GltfOptions());
+  ASSERT_TRUE(glb.ok());
+  // GLB: 12-byte header "glTF", then the JSON chunk.
+  ASSERT_GT(glb->size(), 20u);
+  EXPECT_EQ(glb->substr(0, 4), "glTF");
+  std::uint32_t json_len = 0;
+  std::memcpy(&json_len, glb->data() + 12, 4);
+  const auto gltf = nlohmann::json::parse(glb->substr(20, json_len));
+  const auto& nodes = gltf["nodes"];
+  int facilities = 0;
+  for (const auto& n : nodes) {
+    if (!n.contains("extras") || !n["extras"].contains("facility_id")) continue;
+    ++facilities;
+    const FacilityResult* f = shadow.FindFacility(n["extras"]["facility_id"]);
+    ASSERT_NE(f, nullptr);
+    EXPECT_TRUE(f->found);
+    EXPECT_NEAR(n["translation"][0].get<double>(), f->plant_from_facility.position.x(), 1e-12);
+    EXPECT_NEAR(n["translation"][1].get<double>(), f->plant_from_facility.position.y(), 1e-12);
+    // rotation about z by yaw: quaternion (0, 0, sin(yaw/2), cos(yaw/2)).
+    EXPECT_NEAR(n["rotation"][2].get<double>(), std::sin(f->plant_from_facility.yaw / 2), 1e-12);
+    EXPECT_EQ(n["extras"]["tag_id"], f->tag_id);
+  }
+  EXPECT_EQ(facilities, 2);
+  // The root turns P (z up) into glTF's y up: Rx(-90 deg).
+  const auto& root = nodes[gltf["scenes"][0]["nodes"][0].get<int>()];
+  EXPECT_NEAR(root["rotation"][0].get<double>(), -std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(root["rotation"][3].get<double>(), std::sqrt(0.5), 1e-12);
+}
+
+}  // namespace
+}  // namespace plantshadow

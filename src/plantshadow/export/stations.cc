@@ -1,0 +1,155 @@
+#include "plantshadow/export/stations.h"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "plantshadow/core/units.h"
+
+namespace plantshadow {
+namespace {
+
+std::string Shortest(double v) {
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  return q + "\"";
+}
+
+}  // namespace
+
+Status StationsOptions::Check() const {
+  if (vehicle_type_id.empty()) return MakeError(ErrorCode::kInvalidArgument, "stations vehicle_type_id: expected a name");
+  if (map_id.empty()) return MakeError(ErrorCode::kInvalidArgument, "stations map_id: expected a name");
+  return Status::Ok();
+}
+
+Result<std::vector<StationPose>> ComputeStations(const Plant& plant, const Shadow& shadow) {
+  std::vector<StationPose> out;
+  for (const Facility& f : plant.facilities) {
+    const FacilityResult* r = shadow.FindFacility(f.id);
+    for (const Station& s : f.stations) {
+      StationPose p;
+      p.id = s.id;
+      p.facility_id = f.id;
+      p.kind = s.kind;
+      p.found = r != nullptr && r->found;
+      if (p.found) {
+        p.plant_from_station = r->plant_from_facility * s.facility_from_station;
+        const double c = std::cos(r->plant_from_facility.yaw);
+        const double sn = std::sin(r->plant_from_facility.yaw);
+        const double dx = s.facility_from_station.position.x();
+        const double dy = s.facility_from_station.position.y();
+        Eigen::Matrix3d j = Eigen::Matrix3d::Identity();
+        j(0, 2) = -(sn * dx + c * dy);
+        j(1, 2) = c * dx - sn * dy;
+        p.covariance = j * r->covariance * j.transpose();
+      }
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
+std::string StationsToYaml(const std::vector<StationPose>& stations, const Shadow& shadow) {
+  YAML::Emitter y;
+  y << YAML::Comment("AMR stations recomputed from the captured layout (plantshadow). Plant frame, metres, degrees.");
+  y << YAML::BeginMap;
+  y << YAML::Key << "plant" << YAML::Value << shadow.plant_name;
+  y << YAML::Key << "captured_at" << YAML::Value << shadow.captured_at;
+  y << YAML::Key << "frame" << YAML::Value << "plant";
+  y << YAML::Key << "stations" << YAML::Value << YAML::BeginSeq;
+  for (const StationPose& s : stations) {
+    y << YAML::BeginMap;
+    y << YAML::Key << "id" << YAML::Value << s.id;
+    y << YAML::Key << "facility" << YAML::Value << s.facility_id;
+    y << YAML::Key << "kind" << YAML::Value << s.kind;
+    y << YAML::Key << "found" << YAML::Value << s.found;
+    if (s.found) {
+      y << YAML::Key << "x" << YAML::Value << Shortest(s.plant_from_station.position.x());
+      y << YAML::Key << "y" << YAML::Value << Shortest(s.plant_from_station.position.y());
+      y << YAML::Key << "z" << YAML::Value << Shortest(s.plant_from_station.position.z());
+      y << YAML::Key << "yaw_deg" << YAML::Value << Shortest(RadToDeg(s.plant_from_station.yaw));
+      y << YAML::Key << "sigma_x" << YAML::Value << Shortest(std::sqrt(std::max(0.0, s.covariance(0, 0))));
+      y << YAML::Key << "sigma_y" << YAML::Value << Shortest(std::sqrt(std::max(0.0, s.covariance(1, 1))));
+      y << YAML::Key << "sigma_yaw_deg" << YAML::Value << Shortest(RadToDeg(std::sqrt(std::max(0.0, s.covariance(2, 2)))));
+    }
+    y << YAML::EndMap;
+  }
+  y << YAML::EndSeq << YAML::EndMap;
+  return std::string(y.c_str()) + "\n";
+}
+
+std::string StationsToLifJson(const std::vector<StationPose>& stations, const Plant& plant, const Shadow& shadow,
+                              const StationsOptions& options) {
+  using nlohmann::json;
+  json nodes = json::array();
+  json lif_stations = json::array();
+  for (const StationPose& s : stations) {
+    if (!s.found) continue;
+    const double x = s.plant_from_station.position.x();
+    const double y = s.plant_from_station.position.y();
+    const double theta = s.plant_from_station.yaw;
+    nodes.push_back({{"nodeId", s.id},
+                     {"nodeName", s.id},
+                     {"nodeDescription", s.kind + " station of facility " + s.facility_id},
+                     {"mapId", options.map_id},
+                     {"nodePosition", {{"x", x}, {"y", y}}},
+                     {"vehicleTypeNodeProperties",
+                      json::array({{{"vehicleTypeId", options.vehicle_type_id}, {"theta", theta}, {"actions", json::array()}}})}});
+    lif_stations.push_back({{"stationId", s.id},
+                            {"interactionNodeIds", json::array({s.id})},
+                            {"stationName", s.id},
+                            {"stationDescription", s.kind + " station of facility " + s.facility_id},
+                            {"stationHeight", s.plant_from_station.position.z()},
+                            {"stationPosition", {{"x", x}, {"y", y}, {"theta", theta}}}});
+  }
+  json layout = {{"layoutId", plant.name.empty() ? "plant" : plant.name},
+                 {"layoutName", plant.name},
+                 {"layoutVersion", shadow.captured_at},
+                 {"layoutLevelId", "0"},
+                 {"layoutDescription", "captured by plantshadow from " + shadow.camera},
+                 {"nodes", nodes},
+                 {"edges", json::array()},
+                 {"stations", lif_stations}};
+  json doc = {{"metaInformation",
+               {{"projectIdentification", plant.name},
+                {"creator", "plantshadow 0.1.0"},
+                {"exportTimestamp", shadow.captured_at},
+                {"lifVersion", "1.0.0"}}},
+              {"layouts", json::array({layout})}};
+  return doc.dump(2) + "\n";
+}
+
+std::string FacilitiesToCsv(const Shadow& shadow) {
+  std::ostringstream out;
+  out << "id,name,kind,tag_id,found,x_m,y_m,z_m,yaw_deg,sigma_x_mm,sigma_y_mm,sigma_yaw_deg,observations\r\n";
+  for (const FacilityResult& f : shadow.facilities) {
+    out << CsvField(f.id) << ',' << CsvField(f.name) << ',' << CsvField(f.kind) << ',' << f.tag_id << ','
+        << (f.found ? "true" : "false");
+    if (f.found) {
+      const auto& p = f.plant_from_facility;
+      out << ',' << Shortest(p.position.x()) << ',' << Shortest(p.position.y()) << ',' << Shortest(p.position.z()) << ','
+          << Shortest(RadToDeg(p.yaw)) << ',' << Shortest(1e3 * f.SigmaX()) << ',' << Shortest(1e3 * f.SigmaY()) << ','
+          << Shortest(RadToDeg(f.SigmaYaw()));
+    } else {
+      out << ",,,,,,,";
+    }
+    out << ',' << f.observations << "\r\n";
+  }
+  return out.str();
+}
+
+}  // namespace plantshadow
