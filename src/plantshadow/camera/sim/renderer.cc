@@ -197,45 +197,78 @@ std::vector<RasterTag> PrepareTags(const Scene& scene, const ViewGeometry& g) {
   return tags;
 }
 
-float HallShade(const Hall& hall, const Eigen::Vector3d& c, const Eigen::Vector3d& d, float* depth) {
-  double t = std::numeric_limits<double>::infinity();
-  int axis = 2;
-  bool high = false;
-  const double hi[3] = {hall.length, hall.width, hall.height};
-  for (int i = 0; i < 3; ++i) {
-    if (d[i] > 0.0) {
-      const double ti = (hi[i] - c[i]) / d[i];
-      if (ti < t) t = ti, axis = i, high = true;
-    } else if (d[i] < 0.0) {
-      const double ti = -c[i] / d[i];
-      if (ti < t) t = ti, axis = i, high = false;
+// Ray casting of the hall box from inside: per axis, the ray's rate of approach
+// to the wall it heads for, s_i = d_i / (wall_i - c_i) > 0; the first wall hit is
+// the largest s_i, at depth t = 1 / s (view z, since d has view z = 1).
+struct HallCaster {
+  double c[3];
+  double inv_hi[3];  // 1 / (hi_i - c_i)
+  double inv_lo[3];  // 1 / (0 - c_i)
+  const Hall* hall;
+  explicit HallCaster(const Hall& h, const Eigen::Vector3d& centre) : hall(&h) {
+    const double hi[3] = {h.length, h.width, h.height};
+    for (int i = 0; i < 3; ++i) {
+      c[i] = centre[i];
+      inv_hi[i] = 1.0 / (hi[i] - c[i]);
+      inv_lo[i] = 1.0 / (0.0 - c[i]);
     }
   }
-  *depth = static_cast<float>(t);
-  const Eigen::Vector3d p = c + t * d;
+};
+
+// Texture of a hall surface: axis 0/1 walls, 2 floor/ceiling; `high` the far wall.
+float HallTexture(int axis, bool high, double px, double py, double pz) {
   if (axis == 2) {
     if (!high) {  // floor: 1 m slabs
-      const std::uint32_t h = HashCell(static_cast<std::int64_t>(std::floor(p.x())),
-                                       static_cast<std::int64_t>(std::floor(p.y())), 11u);
+      const std::uint32_t h =
+          HashCell(static_cast<std::int64_t>(std::floor(px)), static_cast<std::int64_t>(std::floor(py)), 11u);
       return 92.0f + static_cast<float>(h % 41u);
     }
-    const std::uint32_t h = HashCell(static_cast<std::int64_t>(std::floor(p.x() / 2.0)),
-                                     static_cast<std::int64_t>(std::floor(p.y() / 2.0)), 13u);
+    const std::uint32_t h = HashCell(static_cast<std::int64_t>(std::floor(px * 0.5)),
+                                     static_cast<std::int64_t>(std::floor(py * 0.5)), 13u);
     return 196.0f + static_cast<float>(h % 17u);
   }
   // Walls: 2 m x 1 m panels.
-  const double along = axis == 0 ? p.y() : p.x();
+  const double along = axis == 0 ? py : px;
   const std::uint32_t h =
-      HashCell(static_cast<std::int64_t>(std::floor(along / 2.0)) + (high ? 100000 : 0) + axis * 200000,
-               static_cast<std::int64_t>(std::floor(p.z())), 17u);
+      HashCell(static_cast<std::int64_t>(std::floor(along * 0.5)) + (high ? 100000 : 0) + axis * 200000,
+               static_cast<std::int64_t>(std::floor(pz)), 17u);
   return 148.0f + static_cast<float>(h % 43u);
 }
 
 void DrawHallRow(const Hall& hall, const ViewGeometry& g, int v, float* shade, float* depth) {
+  const HallCaster hc(hall, g.centre);
   const Eigen::Vector3d row = g.d0 + static_cast<double>(v) * g.dv;
+  const double du[3] = {g.du.x(), g.du.y(), g.du.z()};
+  // Cache of the last texture cell: neighbouring pixels mostly share it.
+  std::int64_t last_key[3] = {std::numeric_limits<std::int64_t>::min(), 0, 0};
+  float last_value = 0.0f;
   for (int u = 0; u < g.width; ++u) {
-    const Eigen::Vector3d d = row + static_cast<double>(u) * g.du;
-    shade[u] = HallShade(hall, g.centre, d, &depth[u]);
+    const double x = static_cast<double>(u);
+    const double d[3] = {row.x() + x * du[0], row.y() + x * du[1], row.z() + x * du[2]};
+    double best = 0.0;
+    int axis = 2;
+    bool high = false;
+    for (int i = 0; i < 3; ++i) {
+      const bool up = d[i] > 0.0;
+      const double si = d[i] * (up ? hc.inv_hi[i] : hc.inv_lo[i]);
+      if (si > best) best = si, axis = i, high = up;
+    }
+    const double t = 1.0 / best;
+    depth[u] = static_cast<float>(t);
+    const double px = hc.c[0] + t * d[0];
+    const double py = hc.c[1] + t * d[1];
+    const double pz = hc.c[2] + t * d[2];
+    // The texture cell: 1 m on the floor and walls' height, 2 m elsewhere.
+    const std::int64_t k0 = axis * 2 + (high ? 1 : 0);
+    const std::int64_t k1 = static_cast<std::int64_t>(std::floor(axis == 0 ? py : px));
+    const std::int64_t k2 = static_cast<std::int64_t>(std::floor(axis == 2 ? py : pz));
+    if (k0 != last_key[0] || k1 != last_key[1] || k2 != last_key[2]) {
+      last_value = HallTexture(axis, high, px, py, pz);
+      last_key[0] = k0;
+      last_key[1] = k1;
+      last_key[2] = k2;
+    }
+    shade[u] = last_value;
   }
 }
 
@@ -385,8 +418,20 @@ cv::Mat SceneRenderer::Render(const RenderView& view) const {
   const ViewGeometry g = MakeView(view);
   const std::vector<RasterFace> faces = PrepareFaces(scene_, g);
   const std::vector<RasterTag> tags = PrepareTags(scene_, g);
-  cv::Mat1f shade(g.height, g.width);
-  cv::Mat1f depth(g.height, g.width);
+  // Work buffers kept per thread across frames: fresh 8 MB buffers every frame
+  // cost more in page faults than the drawing (measured with perf).
+  // (References, since the parallel workers must see this thread's buffers.)
+  thread_local cv::Mat1f tl_shade;
+  thread_local cv::Mat1f tl_depth;
+  thread_local cv::Mat1f tl_blurred;
+  thread_local cv::Mat1b tl_out;
+  cv::Mat1f& shade = tl_shade;
+  cv::Mat1f& depth = tl_depth;
+  cv::Mat1f& blurred = tl_blurred;
+  cv::Mat1b& out = tl_out;
+  shade.create(g.height, g.width);
+  depth.create(g.height, g.width);
+  out.create(g.height, g.width);
   const int n_sub = options_.supersampling;
   cv::parallel_for_(
       cv::Range(0, g.height),
@@ -401,25 +446,25 @@ cv::Mat SceneRenderer::Render(const RenderView& view) const {
       },
       16);
 
-  cv::Mat1b out(g.height, g.width);
   if (!options_.imaging) {
-    shade.convertTo(out, CV_8U);
-    return out;
+    cv::Mat ideal;
+    shade.convertTo(ideal, CV_8U);
+    return ideal;
   }
-  cv::Mat1f blurred;
   if (imaging_.defocus_blur_px > 0.0) {
     cv::GaussianBlur(shade, blurred, cv::Size(0, 0), imaging_.defocus_blur_px, imaging_.defocus_blur_px,
                      cv::BORDER_REFLECT);
   } else {
-    blurred = shade;
+    shade.copyTo(blurred);
   }
   const std::uint64_t frame_key = SplitMix64(SplitMix64(seed_) ^ SplitMix64(view.frame_index + 0x51ull));
   std::mt19937_64 frame_rng(frame_key);
   std::uniform_real_distribution<double> gain_dist(1.0 - imaging_.exposure_variation,
                                                    1.0 + imaging_.exposure_variation);
   const float gain = static_cast<float>(gain_dist(frame_rng));
-  // Irwin-Hall: the sum of four U(0, 1) has mean 2 and variance 1/3.
-  const float noise_scale = static_cast<float>(imaging_.noise_sigma * std::sqrt(3.0)) / 4294967296.0f;
+  // Irwin-Hall: the sum of four U(0, 1) (here four 16-bit uniforms of one
+  // 64-bit draw) has mean 2 and variance 1/3.
+  const float noise_scale = static_cast<float>(imaging_.noise_sigma * std::sqrt(3.0)) / 65536.0f;
   cv::parallel_for_(
       cv::Range(0, g.height),
       [&](const cv::Range& rows) {
@@ -429,10 +474,9 @@ cv::Mat SceneRenderer::Render(const RenderView& view) const {
           unsigned char* o = out.ptr<unsigned char>(v);
           for (int u = 0; u < g.width; ++u) {
             state = SplitMix64(state);
-            const float sum = static_cast<float>(state & 0xffffffffu) + static_cast<float>(state >> 32);
-            state = SplitMix64(state);
-            const float sum2 = sum + static_cast<float>(state & 0xffffffffu) + static_cast<float>(state >> 32);
-            const float noise = (sum2 - 2.0f * 4294967296.0f) * noise_scale;
+            const float sum = static_cast<float>(state & 0xffffu) + static_cast<float>((state >> 16) & 0xffffu) +
+                              static_cast<float>((state >> 32) & 0xffffu) + static_cast<float>(state >> 48);
+            const float noise = (sum - 2.0f * 65536.0f) * noise_scale;
             o[u] = cv::saturate_cast<unsigned char>(gain * in[u] + noise);
           }
         }
