@@ -1,1 +1,1 @@
-plantshadow_library(survey DEPS plantshadow_core plantshadow_geometry plantshadow_plant nlohmann_json::nlohmann_json)
+plantshadow_library(survey DEPS plantshadow_core plantshadow_geometry plantshadow_plant plantshadow_scan nlohmann_json::nlohmann_json)

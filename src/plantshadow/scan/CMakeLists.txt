@@ -1,0 +1,1 @@
+plantshadow_library(scan DEPS plantshadow_core plantshadow_geometry plantshadow_plant plantshadow_vision plantshadow_camera)

@@ -1,0 +1,238 @@
+#include "plantshadow/scan/fine_scan.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "plantshadow/core/units.h"
+#include "plantshadow/scan/view_geometry.h"
+#include "plantshadow/scan/visit_order.h"
+
+namespace plantshadow {
+namespace {
+
+struct FineView {
+  PanTilt aim;  // reported scale
+  double zoom = 1.0;
+  std::vector<int> members;  // tag ids expected in the view
+};
+
+TagObservation FineObservation(const ScanContext& ctx, const Frame& frame, const TagDetection& det) {
+  TagObservation t = HitFromDetection(ctx, frame, det).sighting;
+  t.phase = "fine";
+  return t;
+}
+
+double QuadEdgePx(const TagDetection& det) {
+  double edge = 0.0;
+  for (int i = 0; i < 4; ++i) edge += (det.corners[(i + 1) % 4] - det.corners[i]).norm() / 4.0;
+  return edge;
+}
+
+// Where the tag aimed at by `aim_tag` appears in a view aimed at `aim_view`.
+bool PredictPixel(const ScanContext& ctx, const PanTilt& aim_view, const Intrinsics& k, const PanTilt& aim_tag,
+                  Eigen::Vector2d* pixel) {
+  const Eigen::Vector3d bearing = BearingFromPanTilt(ctx.axes.TrueFromReported(aim_tag));
+  const Eigen::Vector3d in_view = TrueCameraFromView(ctx.axes, aim_view).transpose() * bearing;
+  return ProjectToPixel(k, in_view, pixel);
+}
+
+SlewModel SlewOf(PtzCamera& camera) {
+  SlewModel slew;
+  if (auto limits = camera.GetLimits(); limits.ok()) slew.speed_rad_s = limits->max_speed_rad_s;
+  return slew;
+}
+
+// Moves to `aim` entering from below in pan and tilt: fast to the offset point,
+// slowly the last bit, then waits for rest.
+Status Approach(PtzCamera& camera, const PanTilt& aim, double zoom, double offset_rad, double slew_speed,
+                double approach_speed) {
+  PtzPosition pre{aim.pan - offset_rad, std::max(-kPi / 2, aim.tilt - offset_rad), zoom};
+  PS_RETURN_IF_ERROR(camera.MoveAbsolute(pre, slew_speed));
+  PS_RETURN_IF_ERROR(camera.MoveAbsolute({aim.pan, aim.tilt, zoom}, approach_speed));
+  return camera.WaitUntilIdle(60.0);
+}
+
+}  // namespace
+
+Status FastFineScanOptions::Check() const {
+  if (!(min_quad_px >= 10.0 && target_quad_px >= min_quad_px))
+    return MakeError(ErrorCode::kInvalidArgument, "fast fine scan: need 10 <= min_quad_px <= target_quad_px");
+  if (!(view_margin >= 0.0 && view_margin < 0.9))
+    return MakeError(ErrorCode::kInvalidArgument, "fast fine scan: view_margin must be in [0, 0.9)");
+  if (!(approach_offset_deg > 0.0 && approach_offset_deg < 5.0))
+    return MakeError(ErrorCode::kInvalidArgument, "fast fine scan: approach_offset_deg must be in (0, 5)");
+  if (!(slew_speed > 0.0 && slew_speed <= 1.0 && approach_speed > 0.0 && approach_speed <= 1.0))
+    return MakeError(ErrorCode::kInvalidArgument, "fast fine scan: speeds must be in (0, 1]");
+  if (!(analysis_time_s >= 0.0))
+    return MakeError(ErrorCode::kInvalidArgument, "fast fine scan: analysis_time_s must be >= 0");
+  return Status::Ok();
+}
+
+Status PaperFineScanOptions::Check() const {
+  if (!(zoom >= 1.0)) return MakeError(ErrorCode::kInvalidArgument, "paper fine scan: zoom must be >= 1");
+  if (!(step_deg > 0.0 && approach_offset_deg > step_deg))
+    return MakeError(ErrorCode::kInvalidArgument, "paper fine scan: need 0 < step_deg < approach_offset_deg");
+  if (!(speed > 0.0 && speed <= 1.0 && slew_speed > 0.0 && slew_speed <= 1.0))
+    return MakeError(ErrorCode::kInvalidArgument, "paper fine scan: speeds must be in (0, 1]");
+  if (max_steps < 1) return MakeError(ErrorCode::kInvalidArgument, "paper fine scan: max_steps must be >= 1");
+  if (!(analysis_time_s >= 0.0))
+    return MakeError(ErrorCode::kInvalidArgument, "paper fine scan: analysis_time_s must be >= 0");
+  return Status::Ok();
+}
+
+Result<FineScanResult> FastFineScan(ScanContext& ctx, const std::map<int, RoughHit>& hits,
+                                    const FastFineScanOptions& options) {
+  PS_RETURN_IF_ERROR(options.Check());
+  const double start = ctx.camera.clock().Now();
+  const double quad = ctx.plant.markers.QuadEdge();
+  const double f_min = ctx.zoom.IntrinsicsAt(ctx.zoom.MinZoom()).fx;
+  const double f_max = ctx.zoom.IntrinsicsAt(ctx.zoom.MaxZoom()).fx;
+  auto wanted_focal = [&](const RoughHit& h) {
+    return std::clamp(options.target_quad_px * h.distance_estimate / quad, f_min, f_max);
+  };
+
+  // Group tags into views: the farthest (most zoom) first, then every other tag
+  // that fits in its view with enough pixels.
+  std::vector<const RoughHit*> pending;
+  for (const auto& [id, hit] : hits) pending.push_back(&hit);
+  std::sort(pending.begin(), pending.end(),
+            [&](const RoughHit* a, const RoughHit* b) { return wanted_focal(*a) > wanted_focal(*b); });
+  std::vector<FineView> views;
+  std::vector<bool> taken(pending.size(), false);
+  for (size_t i = 0; i < pending.size(); ++i) {
+    if (taken[i]) continue;
+    taken[i] = true;
+    FineView view;
+    view.aim = pending[i]->aim;
+    const double f = wanted_focal(*pending[i]);
+    view.zoom = ctx.zoom.ZoomForFocalLength(f);
+    view.members.push_back(pending[i]->tag_id);
+    const Intrinsics k = ctx.zoom.IntrinsicsAt(view.zoom);
+    for (size_t j = i + 1; j < pending.size(); ++j) {
+      if (taken[j]) continue;
+      Eigen::Vector2d px;
+      if (!PredictPixel(ctx, view.aim, k, pending[j]->aim, &px)) continue;
+      const double limit = 1.0 - options.view_margin;
+      const bool inside = std::abs(px.x() - k.cx) < limit * k.width / 2.0 && std::abs(px.y() - k.cy) < limit * k.height / 2.0;
+      const double quad_px = k.fx * quad / std::max(1e-6, pending[j]->distance_estimate);
+      if (inside && quad_px >= options.min_quad_px) {
+        taken[j] = true;
+        view.members.push_back(pending[j]->tag_id);
+      }
+    }
+    views.push_back(view);
+  }
+
+  auto pos = ctx.camera.GetPosition();
+  if (!pos.ok()) return pos.error().WithContext("fine scan");
+  std::vector<PanTilt> aims;
+  for (const auto& v : views) aims.push_back(v.aim);
+  const std::vector<int> order = PlanVisitOrder({pos->pan, pos->tilt}, aims, SlewOf(ctx.camera));
+
+  FineScanResult result;
+  std::set<int> seen;
+  const double offset = DegToRad(options.approach_offset_deg);
+  const std::set<int> expected = ctx.ExpectedTags();
+  auto observe = [&](const FineView& view) -> Status {
+    PS_RETURN_IF_ERROR(Approach(ctx.camera, view.aim, view.zoom, offset, options.slew_speed, options.approach_speed));
+    auto frame = ctx.camera.GrabFrame();
+    if (!frame.ok()) return frame.error().WithContext("fine scan");
+    auto detections = ctx.detector.Detect(frame->image);
+    if (!detections.ok()) return detections.error().WithContext("fine scan");
+    ChargeAnalysisTime(ctx.camera, options.analysis_time_s);
+    ++result.views;
+    for (const TagDetection& det : *detections) {
+      if (!ctx.IsExpected(det.id)) {
+        result.unknown_tags.insert(det.id);
+        continue;
+      }
+      if (QuadEdgePx(det) < options.min_quad_px) continue;
+      result.observations.push_back(FineObservation(ctx, *frame, det));
+      seen.insert(det.id);
+    }
+    return Status::Ok();
+  };
+  int done = 0;
+  for (int idx : order) {
+    PS_RETURN_IF_ERROR(observe(views[idx]));
+    ++done;
+    const double elapsed = ctx.camera.clock().Now() - start;
+    ctx.Report({"fine", static_cast<int>(seen.size()), static_cast<int>(expected.size()), elapsed,
+                elapsed / done * static_cast<double>(views.size() - done)});
+  }
+  // One retry for a tag missing from its view: alone, at half the zoom's focal length.
+  for (const auto& [id, hit] : hits) {
+    if (seen.count(id)) continue;
+    FineView retry;
+    retry.aim = hit.aim;
+    retry.zoom = ctx.zoom.ZoomForFocalLength(std::max(f_min, 0.5 * wanted_focal(hit)));
+    retry.members = {id};
+    PS_RETURN_IF_ERROR(observe(retry));
+  }
+  for (int id : expected)
+    if (!seen.count(id)) result.missing_tags.insert(id);
+  result.seconds = ctx.camera.clock().Now() - start;
+  return result;
+}
+
+Result<FineScanResult> PaperFineScan(ScanContext& ctx, const std::map<int, RoughHit>& hits,
+                                     const PaperFineScanOptions& options) {
+  PS_RETURN_IF_ERROR(options.Check());
+  const double start = ctx.camera.clock().Now();
+  const double step = DegToRad(options.step_deg);
+  const std::set<int> expected = ctx.ExpectedTags();
+  FineScanResult result;
+  int done = 0;
+  for (const auto& [id, hit] : hits) {
+    // Lower left of the marker centre, so the backlash is always taken up the same way.
+    PanTilt set = {hit.aim.pan - DegToRad(options.approach_offset_deg),
+                   std::max(-kPi / 2, hit.aim.tilt - DegToRad(options.approach_offset_deg))};
+    PS_RETURN_IF_ERROR(ctx.camera.MoveAbsolute({set.pan, set.tilt, options.zoom}, options.slew_speed));
+    PS_RETURN_IF_ERROR(ctx.camera.WaitUntilIdle(60.0));
+    bool centred = false;
+    int steps = 0;
+    std::optional<TagObservation> last;
+    while (!centred && steps < 2 * options.max_steps) {
+      auto frame = ctx.camera.GrabFrame();
+      if (!frame.ok()) return frame.error().WithContext("paper fine scan");
+      auto detections = ctx.detector.Detect(frame->image);
+      if (!detections.ok()) return detections.error().WithContext("paper fine scan");
+      ChargeAnalysisTime(ctx.camera, options.analysis_time_s);
+      ++result.views;
+      const TagDetection* mine = nullptr;
+      for (const auto& det : *detections)
+        if (det.id == id) mine = &det;
+      if (!mine) break;  // lost it: reported missing below
+      last = FineObservation(ctx, *frame, *mine);
+      const Intrinsics& k = last->intrinsics;
+      // Image right is +pan, image up is +tilt (geometry/bearing.h).
+      const double step_px = k.fx * std::tan(step);
+      const double dx = mine->centre.x() - k.cx;
+      const double dy = k.cy - mine->centre.y();
+      if (dx > step_px / 2) {
+        set.pan += step;
+      } else if (dy > step_px / 2) {
+        set.tilt += step;
+      } else {
+        centred = true;
+        break;
+      }
+      ++steps;
+      PS_RETURN_IF_ERROR(ctx.camera.MoveAbsolute({set.pan, set.tilt, options.zoom}, options.speed));
+      PS_RETURN_IF_ERROR(ctx.camera.WaitUntilIdle(60.0));
+    }
+    if (centred && last) result.observations.push_back(*last);
+    ++done;
+    const double elapsed = ctx.camera.clock().Now() - start;
+    ctx.Report({"fine", static_cast<int>(result.observations.size()), static_cast<int>(expected.size()), elapsed,
+                elapsed / done * static_cast<double>(hits.size() - done)});
+  }
+  std::set<int> seen;
+  for (const auto& o : result.observations) seen.insert(o.tag_id);
+  for (int id : expected)
+    if (!seen.count(id)) result.missing_tags.insert(id);
+  result.seconds = ctx.camera.clock().Now() - start;
+  return result;
+}
+
+}  // namespace plantshadow

@@ -1,0 +1,75 @@
+// Fine scans: precise observations of every tag the rough scan found.
+//
+// `fast` (the default; FastFineScan):
+//   - each tag gets the zoom at which its quad spans about `target_quad_px`
+//     (distance from the rough sighting), capped by the lens;
+//   - tags that fit together in one view (inside the field of view less a
+//     margin, each still spanning `min_quad_px`) share it;
+//   - views are visited in a short slew-time tour (visit_order.h);
+//   - each view is approached in one move at full speed to a point
+//     `approach_offset_deg` below it in pan and tilt, then one slow move
+//     (`approach_speed`, 1 % by default, where the paper measured 0.02 deg
+//     repeatability) up to it, so every view is entered from the same
+//     direction and the backlash is always the same;
+//   - the tag's direction is then the camera's reading plus the pixel offset of
+//     the tag's centre, converted with the zoom's intrinsics — no centring loop.
+//   A tag missing from its view is retried once in a view of its own at half
+//   the zoom; still missing, it is reported missing.
+//
+// `paper` (PaperFineScan; Hermann et al. 2023, section 4.3): per tag, set the
+//   fine zoom, move to the lower left of the tag's centre, then step pan and
+//   tilt by `step_deg` at `speed` until the tag's centre is at the image
+//   centre (within half a step); each step is a command, a settle and a frame.
+//
+// Both append TagObservation{phase = "fine"} for every expected tag seen in a
+// final view, and list the tags they could not observe.
+#pragma once
+
+#include <map>
+#include <set>
+#include <vector>
+
+#include "plantshadow/core/error.h"
+#include "plantshadow/scan/observations.h"
+#include "plantshadow/scan/rough_scan.h"
+#include "plantshadow/scan/scan_context.h"
+
+namespace plantshadow {
+
+struct FastFineScanOptions {
+  double target_quad_px = 110.0;
+  double min_quad_px = 45.0;
+  double view_margin = 0.2;  // members lie within (1 - margin) of the half image
+  double approach_offset_deg = 0.15;
+  double slew_speed = 1.0;
+  double approach_speed = 0.01;
+  double analysis_time_s = 0.0;  // see RoughScanOptions
+  Status Check() const;
+};
+
+struct PaperFineScanOptions {
+  double zoom = 6000.0;  // the paper's "higher zoom level" (not given in the paper)
+  double approach_offset_deg = 0.1;
+  double step_deg = 0.01;
+  double speed = 0.01;
+  double slew_speed = 1.0;
+  int max_steps = 200;           // per axis
+  double analysis_time_s = 0.0;  // see RoughScanOptions
+  Status Check() const;
+};
+
+struct FineScanResult {
+  std::vector<TagObservation> observations;
+  std::set<int> missing_tags;
+  std::set<int> unknown_tags;
+  int views = 0;
+  double seconds = 0.0;  // camera time
+};
+
+Result<FineScanResult> FastFineScan(ScanContext& ctx, const std::map<int, RoughHit>& hits,
+                                    const FastFineScanOptions& options);
+
+Result<FineScanResult> PaperFineScan(ScanContext& ctx, const std::map<int, RoughHit>& hits,
+                                     const PaperFineScanOptions& options);
+
+}  // namespace plantshadow

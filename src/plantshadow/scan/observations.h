@@ -1,0 +1,56 @@
+// Observations: everything one scan measured, as observations.json
+// (docs/observations.md). Enough for `plantshadow solve` to reproduce the
+// capture's result exactly: the raw camera readings, the tags' pixel corners,
+// the intrinsics and the axis correction that were in force.
+//
+// No secrets: `camera` is the driver's Describe() (user and host, never a
+// password).
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "plantshadow/core/error.h"
+#include "plantshadow/geometry/axis_correction.h"
+#include "plantshadow/geometry/bearing.h"
+
+namespace plantshadow {
+
+struct TagObservation {
+  int tag_id = -1;
+  std::string family;
+  std::string phase;          // "rough" | "fine"
+  PanTilt reported;           // the camera's reading for the frame, radians
+  double zoom = 1.0;          // camera steps
+  Intrinsics intrinsics;      // at that zoom
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // pixels (vision/apriltag_detector.h)
+  std::array<Eigen::Vector2d, 4> corners{};         // pixels, detector corner order
+  double decision_margin = 0.0;
+  double camera_time = 0.0;   // seconds on the camera's clock
+};
+
+struct Observations {
+  std::string plant_name;
+  std::string camera;           // Describe(), no secrets
+  std::string strategy;         // fast | paper
+  std::string clock;            // virtual | wall
+  unsigned seed = 0;            // the virtual camera's seed (0 for a real camera)
+  AxisCorrection axis_correction;   // applied to `reported` to get true angles
+  double angular_sigma = 0.0;   // radians: pan/tilt noise of one fine observation
+  double pixel_sigma = 0.0;     // pixels: corner noise
+  double rough_scan_seconds = 0.0;
+  double fine_scan_seconds = 0.0;
+  std::vector<TagObservation> tags;  // fine observations (and rough ones, phase "rough")
+  std::vector<int> unknown_tags;     // seen but in no list of the plant
+  std::vector<int> missing_tags;     // expected but never seen
+
+  double TotalSeconds() const { return rough_scan_seconds + fine_scan_seconds; }
+};
+
+std::string ObservationsToJson(const Observations& obs);
+Result<Observations> ObservationsFromJson(const std::string& text, const std::string& source);
+
+}  // namespace plantshadow

@@ -1,0 +1,31 @@
+// Visiting order of camera directions: a short tour in slew time.
+//
+//   cost(a, b) = max(T(|pan_b - pan_a|), T(|tilt_b - tilt_a|))
+//   T(D) = trapezoidal move time at speed v and acceleration a (both axes move together)
+//
+// The tour starts at `start`, is built by nearest neighbour and improved by 2-opt
+// (open path, no return) until no exchange shortens it or `max_passes` is spent.
+// Pan differences take the shorter way round (the pan axis is endless).
+#pragma once
+
+#include <vector>
+
+#include "plantshadow/geometry/bearing.h"
+
+namespace plantshadow {
+
+struct SlewModel {
+  double speed_rad_s = 150.0 * 3.14159265358979323846 / 180.0;         // 150 deg/s
+  double acceleration_rad_s2 = 300.0 * 3.14159265358979323846 / 180.0;  // 300 deg/s^2
+  double SlewTime(const PanTilt& a, const PanTilt& b) const;
+};
+
+// Indices into `directions` in visiting order (every index once).
+std::vector<int> PlanVisitOrder(const PanTilt& start, const std::vector<PanTilt>& directions, const SlewModel& slew,
+                                int max_passes = 20);
+
+// Slew time of the whole tour from `start`.
+double TourTime(const PanTilt& start, const std::vector<PanTilt>& directions, const std::vector<int>& order,
+                const SlewModel& slew);
+
+}  // namespace plantshadow

@@ -1,0 +1,174 @@
+#include "plantshadow/survey/report.h"
+
+#include <cmath>
+#include <iomanip>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "plantshadow/core/units.h"
+
+namespace plantshadow {
+namespace {
+
+using nlohmann::json;
+
+// CSV field: quoted when it holds a comma, a quote or a line break (RFC 4180).
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+double SigmaXy(const FacilityResult& f) { return std::sqrt(f.covariance(0, 0) + f.covariance(1, 1)); }
+
+}  // namespace
+
+std::optional<Accuracy> CompareWithTruth(const Shadow& shadow, const std::optional<SimulationSpec>& truth) {
+  if (!truth) return std::nullopt;
+  Accuracy acc;
+  double sum_xy2 = 0.0;
+  double sum_yaw2 = 0.0;
+  double sum_sigma = 0.0;
+  for (const FacilityResult& f : shadow.facilities) {
+    if (!f.found) continue;
+    auto it = truth->plant_from_facility.find(f.id);
+    if (it == truth->plant_from_facility.end()) continue;
+    FacilityError e;
+    e.id = f.id;
+    e.xy_error = (f.plant_from_facility.position.head<2>() - it->second.position.head<2>()).norm();
+    e.yaw_error = WrapAngle(f.plant_from_facility.yaw - it->second.yaw);
+    acc.max_xy_error = std::max(acc.max_xy_error, e.xy_error);
+    acc.max_abs_yaw_error = std::max(acc.max_abs_yaw_error, std::abs(e.yaw_error));
+    sum_xy2 += e.xy_error * e.xy_error;
+    sum_yaw2 += e.yaw_error * e.yaw_error;
+    sum_sigma += SigmaXy(f);
+    acc.facilities.push_back(e);
+  }
+  if (acc.facilities.empty()) return std::nullopt;
+  const double n = static_cast<double>(acc.facilities.size());
+  acc.rms_xy_error = std::sqrt(sum_xy2 / n);
+  acc.rms_yaw_error = std::sqrt(sum_yaw2 / n);
+  acc.mean_predicted_sigma_xy = sum_sigma / n;
+  return acc;
+}
+
+std::string ReportJson(const Plant& plant, const Observations& obs, const Shadow& shadow,
+                       const std::vector<std::string>& messages) {
+  json j;
+  j["format"] = "plantshadow-report";
+  j["version"] = 1;
+  j["plant"] = plant.name;
+  j["captured_at"] = shadow.captured_at;
+  j["method"] = shadow.method;
+  j["strategy"] = shadow.strategy;
+  j["seed"] = obs.seed;
+
+  const Eigen::Matrix3d r = shadow.plant_from_camera.RotationMatrix();
+  const Eigen::Vector3d rpy = r.eulerAngles(2, 1, 0);  // yaw, pitch, roll (Rz Ry Rx)
+  json camera;
+  camera["description"] = shadow.camera;
+  camera["position_m"] = {shadow.plant_from_camera.translation.x(), shadow.plant_from_camera.translation.y(),
+                          shadow.plant_from_camera.translation.z()};
+  camera["rotation_zyx_deg"] = {RadToDeg(rpy(0)), RadToDeg(rpy(1)), RadToDeg(rpy(2))};
+  camera["sigma_position_mm"] = {std::sqrt(shadow.camera_covariance(3, 3)) * 1e3,
+                                 std::sqrt(shadow.camera_covariance(4, 4)) * 1e3,
+                                 std::sqrt(shadow.camera_covariance(5, 5)) * 1e3};
+  camera["sigma_rotation_deg"] = {RadToDeg(std::sqrt(shadow.camera_covariance(0, 0))),
+                                  RadToDeg(std::sqrt(shadow.camera_covariance(1, 1))),
+                                  RadToDeg(std::sqrt(shadow.camera_covariance(2, 2)))};
+  json landmarks = json::array();
+  json rejected = json::array();
+  for (const auto& l : shadow.landmarks) {
+    landmarks.push_back({{"id", l.id},
+                         {"tag_id", l.tag_id},
+                         {"found", l.found},
+                         {"rejected", l.rejected},
+                         {"residual_deg", RadToDeg(l.residual)},
+                         {"normalized_residual", l.normalized_residual},
+                         {"message", l.message}});
+    if (l.rejected) rejected.push_back(l.id);
+  }
+  camera["landmarks"] = landmarks;
+  camera["rejected_landmarks"] = rejected;
+  if (obs.clock == "virtual" && plant.simulation) {
+    const Rigid3d& truth = plant.simulation->plant_from_camera;
+    camera["error_position_mm"] = (shadow.plant_from_camera.translation - truth.translation).norm() * 1e3;
+    camera["error_rotation_deg"] = RadToDeg(shadow.plant_from_camera.rotation.angularDistance(truth.rotation));
+  }
+  j["camera"] = camera;
+
+  const std::optional<Accuracy> acc =
+      obs.clock == "virtual" ? CompareWithTruth(shadow, plant.simulation) : std::nullopt;
+  json facilities = json::array();
+  for (const auto& f : shadow.facilities) {
+    json jf{{"id", f.id}, {"name", f.name}, {"tag_id", f.tag_id}, {"found", f.found}};
+    if (f.found) {
+      jf["x_m"] = f.plant_from_facility.position.x();
+      jf["y_m"] = f.plant_from_facility.position.y();
+      jf["z_m"] = f.plant_from_facility.position.z();
+      jf["yaw_deg"] = RadToDeg(f.plant_from_facility.yaw);
+      jf["sigma_x_mm"] = f.SigmaX() * 1e3;
+      jf["sigma_y_mm"] = f.SigmaY() * 1e3;
+      jf["sigma_xy_mm"] = SigmaXy(f) * 1e3;
+      jf["sigma_yaw_deg"] = RadToDeg(f.SigmaYaw());
+      jf["observations"] = f.observations;
+      if (acc) {
+        for (const auto& e : acc->facilities) {
+          if (e.id != f.id) continue;
+          jf["error_xy_mm"] = e.xy_error * 1e3;
+          jf["error_yaw_deg"] = RadToDeg(e.yaw_error);
+        }
+      }
+    }
+    facilities.push_back(jf);
+  }
+  j["facilities"] = facilities;
+  if (acc) {
+    j["accuracy"] = {{"max_xy_error_mm", acc->max_xy_error * 1e3},
+                     {"rms_xy_error_mm", acc->rms_xy_error * 1e3},
+                     {"max_abs_yaw_error_deg", RadToDeg(acc->max_abs_yaw_error)},
+                     {"rms_yaw_error_deg", RadToDeg(acc->rms_yaw_error)},
+                     {"mean_predicted_sigma_xy_mm", acc->mean_predicted_sigma_xy * 1e3},
+                     {"facilities_compared", acc->facilities.size()}};
+  }
+
+  std::set<int> fine_tags;
+  for (const auto& t : obs.tags)
+    if (t.phase == "fine") fine_tags.insert(t.tag_id);
+  const int markers = static_cast<int>(plant.landmarks.size() + plant.facilities.size());
+  j["timing"] = {{"rough_scan_s", obs.rough_scan_seconds},
+                 {"fine_scan_s", obs.fine_scan_seconds},
+                 {"fine_scan_per_marker_s", fine_tags.empty() ? 0.0 : obs.fine_scan_seconds / static_cast<double>(fine_tags.size())},
+                 {"total_s", obs.TotalSeconds()},
+                 {"clock", obs.clock}};
+  j["markers"] = {{"expected", markers},
+                  {"found", fine_tags.size()},
+                  {"missing", obs.missing_tags},
+                  {"unknown", obs.unknown_tags}};
+  j["messages"] = messages;
+  return j.dump(2) + "\n";
+}
+
+std::string FacilitiesCsv(const Shadow& shadow) {
+  std::ostringstream out;
+  out << std::setprecision(10);
+  out << "id,name,kind,tag_id,found,x_m,y_m,z_m,yaw_deg,sigma_xy_mm,sigma_yaw_deg\n";
+  for (const auto& f : shadow.facilities) {
+    out << CsvField(f.id) << ',' << CsvField(f.name) << ',' << CsvField(f.kind) << ',' << f.tag_id << ','
+        << (f.found ? "true" : "false");
+    if (f.found) {
+      out << ',' << f.plant_from_facility.position.x() << ',' << f.plant_from_facility.position.y() << ','
+          << f.plant_from_facility.position.z() << ',' << RadToDeg(f.plant_from_facility.yaw) << ','
+          << SigmaXy(f) * 1e3 << ',' << RadToDeg(f.SigmaYaw());
+    } else {
+      out << ",,,,,,";
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace plantshadow
