@@ -109,6 +109,7 @@ class CameraEmulator::Impl {
   std::atomic<long> requests_{0}, moves_{0}, injected_{0}, auth_rejections_{0}, frames_streamed_{0},
       stream_drops_{0};
   std::atomic<double> camera_time_{0};
+  std::atomic<double> compute_s_{0};
 
  private:
   // State helpers (mutex_ held).
@@ -199,6 +200,11 @@ Status CameraEmulator::Impl::GrabInitialFrame() {
 Status CameraEmulator::Impl::Move(const PtzPosition& target, double speed) {
   std::lock_guard<std::mutex> lock(mutex_);
   const double now = wall_.Now();
+  struct ComputeTimer {
+    Impl* impl;
+    double start;
+    ~ComputeTimer() { impl->compute_s_ = impl->compute_s_ + (impl->wall_.Now() - start); }
+  } timer{this, now};
   // A command during a move ends the previous one at once.
   if (now < move_end_) {
     move_end_ = now;
@@ -219,8 +225,8 @@ Status CameraEmulator::Impl::Move(const PtzPosition& target, double speed) {
   if (!jpeg.ok()) return jpeg.error();
   from_ = start;
   to_ = *position;
-  move_start_ = now;
-  move_end_ = now + dt * options_.time_scale;
+  move_start_ = wall_.Now();
+  move_end_ = move_start_ + dt * options_.time_scale;
   jpeg_pending_ = std::move(*jpeg);
   Advance(now);
   return Status::Ok();
@@ -688,6 +694,7 @@ CameraEmulator::Stats CameraEmulator::stats() const {
   s.auth_rejections = impl_->auth_rejections_;
   s.frames_streamed = impl_->frames_streamed_;
   s.stream_drops = impl_->stream_drops_;
+  s.emulator_compute_s = impl_->compute_s_;
   return s;
 }
 

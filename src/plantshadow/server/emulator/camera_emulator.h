@@ -72,6 +72,7 @@ class CameraEmulator {
     long auth_rejections = 0;
     long frames_streamed = 0;
     long stream_drops = 0;
+    double emulator_compute_s = 0;  // wall time inside moves (camera calls, rendering, JPEG encoding)
   };
 
   // Starts serving `camera` (which must outlive the emulator) on a thread of its own.
