@@ -7,8 +7,8 @@
 // Figures (ImagingModel defaults, plant/plant.h): Axis M5525-E, 1920x1080, 10x
 // optical zoom, horizontal field of view 59.2 deg (wide) to 6.0 deg (tele), as
 // in Axis' datasheet for the M5525-E and the paper's section 4 (Hermann et al.
-// 2023). The focal length is log-linear in the zoom step: an assumption of this
-// simulator (the real lens' curve belongs to camera/zoom_model.h's calibration).
+// 2023). Computed by camera/zoom_model.h (ZoomModel::FromFieldOfView): the focal
+// length log-linear in the zoom step, an assumption until a lens calibration exists.
 // Preconditions: 1 <= zoom <= 9999, 0 < hfov_tele <= hfov_wide < 180 deg.
 #pragma once
 

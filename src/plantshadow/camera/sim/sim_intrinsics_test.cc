@@ -1,0 +1,30 @@
+#include "plantshadow/camera/sim/sim_intrinsics.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "plantshadow/core/units.h"
+
+namespace plantshadow {
+namespace {
+
+TEST(SimIntrinsicsTest, FieldOfViewAtTheEndsAndLogLinearBetween) {
+  const ImagingModel imaging;
+  EXPECT_NEAR(RadToDeg(SimHorizontalFovAtZoom(imaging, 1.0)), 59.2, 1e-9);
+  EXPECT_NEAR(RadToDeg(SimHorizontalFovAtZoom(imaging, 9999.0)), 6.0, 1e-9);
+  const Intrinsics wide = SimIntrinsicsAtZoom(imaging, 1.0);
+  const Intrinsics mid = SimIntrinsicsAtZoom(imaging, 5000.0);
+  const Intrinsics tele = SimIntrinsicsAtZoom(imaging, 9999.0);
+  EXPECT_NEAR(mid.fx, std::sqrt(wide.fx * tele.fx), 1e-6 * mid.fx);
+  EXPECT_NEAR(wide.fx, 960.0 / std::tan(DegToRad(29.6)), 1e-9);
+  EXPECT_EQ(wide.cx, 959.5);
+  EXPECT_EQ(wide.cy, 539.5);
+  EXPECT_EQ(wide.fx, wide.fy);
+  EXPECT_EQ(wide.k1, 0.0);
+  EXPECT_EQ(wide.width, 1920);
+  EXPECT_EQ(wide.height, 1080);
+}
+
+}  // namespace
+}  // namespace plantshadow
