@@ -511,20 +511,31 @@ std::vector<TagTruth> SceneRenderer::Truth(const RenderView& view) const {
     bool in_image = ok;
     bool touches_image = false;
     const double ho = 0.5 * tag.outer_edge;
-    for (const double sx : {-1.0, 1.0}) {
-      for (const double sy : {-1.0, 1.0}) {
-        Eigen::Vector2d p;
-        ok = ok && project(Eigen::Vector3d(sx * ho, sy * ho, 0.0), &p);
-        const bool inside = ok && p.x() >= 0.0 && p.x() <= g.width - 1 && p.y() >= 0.0 && p.y() <= g.height - 1;
-        in_image = in_image && inside;
-        touches_image = touches_image || inside;
-      }
+    static constexpr double kCycle[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    Eigen::Vector2d outer[4];
+    for (int i = 0; i < 4; ++i) {
+      ok = ok && project(Eigen::Vector3d(kCycle[i][0] * ho, kCycle[i][1] * ho, 0.0), &outer[i]);
+      const Eigen::Vector2d& p = outer[i];
+      const bool inside = ok && p.x() >= 0.0 && p.x() <= g.width - 1 && p.y() >= 0.0 && p.y() <= g.height - 1;
+      in_image = in_image && inside;
+      touches_image = touches_image || inside;
     }
     if (!ok) continue;
     if (!touches_image) {
-      // Still part of the frame if the tag covers the image (a tag larger than the view).
+      // No corner inside: still in the frame only if the tag covers the image centre
+      // (a tag larger than the view). Edge-crossing cases without a corner inside are
+      // left out (rare: a thin sliver of a tag at the border).
       const Eigen::Vector2d c(0.5 * (g.width - 1), 0.5 * (g.height - 1));
-      if ((truth.centre - c).lpNorm<Eigen::Infinity>() > std::max(g.width, g.height)) continue;
+      int sign = 0;
+      bool covers = true;
+      for (int i = 0; i < 4; ++i) {
+        const Eigen::Vector2d e = outer[(i + 1) % 4] - outer[i];
+        const Eigen::Vector2d w = c - outer[i];
+        const int s_i = e.x() * w.y() - e.y() * w.x() > 0.0 ? 1 : -1;
+        if (sign == 0) sign = s_i;
+        covers = covers && s_i == sign;
+      }
+      if (!covers) continue;
     }
     truth.min_edge_px = std::numeric_limits<double>::infinity();
     for (int i = 0; i < 4; ++i) {

@@ -24,7 +24,8 @@
 // seeded by (seed, frame_index): the same pair gives the same image, bit for bit,
 // whatever the thread count.
 //
-// Truth(view): for every tag facing the camera and in front of it, the quad's
+// Truth(view): for every tag facing the camera, in front of it, with a corner of the
+// printed tag inside the image (or covering the image centre) and not wholly hidden, the quad's
 // pixel corners in libapriltag's order — corner i is the tag-frame point
 //   (-h,-h), (+h,-h), (+h,+h), (-h,+h),  h = QuadEdge / 2
 // (bottom-left, bottom-right, top-right, top-left of the printed tag; libapriltag's
@@ -32,7 +33,8 @@
 // tag, and p[i] = H(-1, 1), H(1, 1), H(1, -1), H(-1, -1)) — and the centre (the tag
 // origin's projection), whether the whole printed tag is inside the image, and
 // whether any of a 7 x 7 grid of points on it is hidden behind a box.
-// Speed: 1920 x 1080 paper-line frame in about 30 ms on 2 cores (bench/sim_benchmark.cc).
+// Speed: a 1920 x 1080 paper-line frame costs about 30 ms of CPU over all threads
+// (bench/sim_benchmark.cc; work buffers are kept per calling thread across frames).
 #pragma once
 
 #include <array>
