@@ -107,7 +107,7 @@ void ReadCamera(const Parser& p, MapReader& root, Plant& plant) {
 void ReadMarkers(const Parser& p, MapReader& root, Plant& plant) {
   root.Require("markers", "a mapping with family, size, edge");
   MapReader m(p, root.Value("markers"), root.KeyMark("markers"), "markers");
-  std::vector<std::string> names = TagFamilyNames();
+  std::vector<std::string> names = PlantFileTagFamilies();
   plant.markers.family = m.Choice("family", std::string("tagStandard52h13"), names);
   plant.markers.size = m.Length("size", std::nullopt, true, true);
   plant.markers.edge = m.Choice("edge", std::nullopt, {"outer", "border"}) == "outer" ? TagSizeEdge::kOuter
@@ -427,7 +427,7 @@ std::string UnitsName(double units) {
 
 }  // namespace
 
-const std::vector<std::string>& TagFamilyNames() {
+const std::vector<std::string>& PlantFileTagFamilies() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n;
     for (const auto& f : kFamilies) n.emplace_back(f.name);

@@ -67,8 +67,10 @@ std::string ToPlantYaml(const Plant& plant);
 Status SavePlantFile(const std::filesystem::path& path, const Plant& plant);
 
 
-// libapriltag 3.3 family names, and the number of codes (valid ids 0..n-1).
-const std::vector<std::string>& TagFamilyNames();
+// The families a plant file may name (libapriltag 3.3) and their number of codes
+// (valid ids 0..n-1). vision/tag_family.h holds the same families with the
+// library itself; tag_image_test.cc checks the two agree.
+const std::vector<std::string>& PlantFileTagFamilies();
 std::optional<int> TagFamilyCodeCount(const std::string& family);
 
 // Landmark orientation helpers (the `facing` forms above), radians.

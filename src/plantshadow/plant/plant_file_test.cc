@@ -494,7 +494,7 @@ TEST(PlantFile, DocumentedExampleParses) {
 }
 
 TEST(PlantFile, TagFamilies) {
-  EXPECT_EQ(TagFamilyNames().size(), 8u);
+  EXPECT_EQ(PlantFileTagFamilies().size(), 8u);
   EXPECT_EQ(TagFamilyCodeCount("tag16h5"), 30);
   EXPECT_EQ(TagFamilyCodeCount("tagStandard52h13"), 48714);
   EXPECT_FALSE(TagFamilyCodeCount("tag36h10").has_value());

@@ -1,5 +1,8 @@
 #include "plantshadow/vision/tag_image.h"
 
+#include "plantshadow/plant/plant_file.h"
+#include "plantshadow/vision/tag_family.h"
+
 #include <apriltag/apriltag.h>
 
 #include <cstdlib>
@@ -114,6 +117,23 @@ TEST(TagImageTest, BadInput) {
   EXPECT_EQ(r.error().code, ErrorCode::kInvalidArgument);
   EXPECT_NE(r.error().message.find("0..586"), std::string::npos) << r.error().message;
   EXPECT_FALSE(RenderTagImage("tag36h11", -1).ok());
+}
+
+}  // namespace
+}  // namespace plantshadow
+
+namespace plantshadow {
+namespace {
+
+// plant/ cannot see libapriltag; its list of families must be the library's.
+TEST(TagFamilies, PlantFileFamiliesExistWithTheirCodeCounts) {
+  for (const std::string& name : PlantFileTagFamilies()) {
+    auto layout = GetTagFamilyLayout(name);
+    ASSERT_TRUE(layout.ok()) << name;
+    EXPECT_EQ(TagFamilyCodeCount(name).value_or(-1), layout->num_codes) << name;
+    const MarkerSpec outer{name, 1.0, TagSizeEdge::kOuter};
+    EXPECT_DOUBLE_EQ(outer.QuadEdge(), static_cast<double>(layout->width_at_border) / layout->total_width) << name;
+  }
 }
 
 }  // namespace
