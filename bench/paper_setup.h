@@ -1,0 +1,475 @@
+// The paper's test setup (Hermann et al. 2023, section 4.2) as a synthetic
+// generator, and the three solve pipelines compared by the benchmarks.
+//
+// Setup: a 25 m x 20 m hall; the camera 7 m above the floor near the hall
+// centre, ceiling mount (C's +z down) with a small mounting tilt (0.5 deg, 0.3
+// deg); 5 landmarks about 3 m up on the four walls and one column, spread
+// around the camera; 8 facilities on a line parallel to Y (x = 10.5 m, 2.5 m
+// apart), all at yaw 180 deg, each with its measure mark on top at 0.8-1.2 m.
+//
+// Error model of one capture (every trial draws all of it anew):
+//   pan   reading S_p = q * round((pan_true - e_p) / q), e_p ~ N(0, sigma_rep):
+//         the fine scan steps the set value in q = 0.01 deg until the tag is
+//         centred; the axis really goes to S + e (repeatability), and the
+//         reading is the set value. sigma_rep = 0.02 deg / 4 = 0.005 deg: the
+//         paper's repeatability RANGE at 1 % speed taken as +-2 sigma.
+//   tilt  the same on the camera's own scale, with the systematic Eq. 23
+//         error: the axis goes to S + a S + b + e (a = 0.0132, b = 1.241 deg).
+//         The estimate uses a, b re-fitted from simulated calibration pairs
+//         (-90..0 deg in 5 deg steps, 50 repetitions, reference = S + a S + b + e)
+//         with FitTiltCorrection, so a small residual remains.
+//   landmark survey error sigma 5 mm per axis; marker mounting error 2 mm per
+//   axis and 0.2 deg; corner noise 0.2 px on the 4 corners of the detected quad
+//   (100 mm tagStandard52h13, quad edge 60 mm) rendered at the real axis
+//   direction with fx = fy = 10973 px (hfov 10 deg at 1920 px: a fine-scan
+//   zoom where the quad spans about 80-100 px at 6-9 m).
+// Not modelled: backlash (every tag approached from the same side), the tilt-
+// axis offset and the pan zero (both calibrated away in the paper), lens
+// distortion, detection failures.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <opengv/absolute_pose/CentralAbsoluteAdapter.hpp>
+#include <opengv/absolute_pose/methods.hpp>
+
+#include "plantshadow/core/error.h"
+#include "plantshadow/core/units.h"
+#include "plantshadow/geometry/adjusted_resection.h"
+#include "plantshadow/geometry/axis_correction.h"
+#include "plantshadow/geometry/bearing.h"
+#include "plantshadow/geometry/donner_resection.h"
+#include "plantshadow/geometry/facility_uncertainty.h"
+#include "plantshadow/geometry/helmert.h"
+#include "plantshadow/geometry/planar_pose.h"
+#include "plantshadow/geometry/plane_intersection.h"
+#include "plantshadow/geometry/rigid3.h"
+#include "plantshadow/geometry/tag_yaw.h"
+
+namespace plantshadow::bench {
+
+struct ErrorModel {
+  double repeatability_sigma = DegToRad(0.02 / 4.0);  // range 0.02 deg ~ 4 sigma
+  double readout_step = DegToRad(0.01);               // set/readout quantum
+  double tilt_slope = 0.0132;                         // Eq. 23 a
+  double tilt_bias = DegToRad(1.241);                 // Eq. 23 b
+  int calibration_repetitions = 50;
+  double survey_sigma = 0.005;        // metres per axis
+  double mounting_sigma = 0.002;      // metres per axis
+  double mounting_yaw_sigma = DegToRad(0.2);
+  double corner_sigma_px = 0.2;
+  double focal_px = 10973.0;  // hfov 10 deg at 1920 px
+  double quad_edge = 0.06;    // 100 mm tagStandard52h13: 6 of 10 cells
+
+  // The same setup with every error switched off (the self-check).
+  static ErrorModel NoiseFree() {
+    ErrorModel m;
+    m.repeatability_sigma = 0.0;
+    m.readout_step = 0.0;
+    m.survey_sigma = m.mounting_sigma = m.mounting_yaw_sigma = m.corner_sigma_px = 0.0;
+    return m;
+  }
+  // Angular sigma of one reading: repeatability and the uniform readout
+  // quantisation (q^2 / 12), radians.
+  double ReadingSigma() const { return std::sqrt(repeatability_sigma * repeatability_sigma + readout_step * readout_step / 12.0); }
+  Intrinsics Camera() const {
+    Intrinsics k;
+    k.fx = k.fy = focal_px;
+    k.cx = 959.5;
+    k.cy = 539.5;
+    k.width = 1920;
+    k.height = 1080;
+    return k;
+  }
+};
+
+struct FacilityTruth {
+  std::string id;
+  PlanarPose plant_from_facility;
+  PlanarPose facility_from_marker;  // nominal mounting (what the plant file says)
+};
+
+struct PaperSetup {
+  Rigid3d plant_from_camera;
+  std::vector<std::string> landmark_ids;
+  std::vector<Eigen::Vector3d> landmarks;  // true positions
+  std::vector<FacilityTruth> facilities;
+
+  static PaperSetup Make(int num_landmarks = 5, unsigned seed = 1) {
+    PaperSetup s;
+    s.plant_from_camera = Rigid3d(Eigen::Matrix3d(RotZ(DegToRad(25.0)) * RotX(kPi) * RotY(DegToRad(0.5)) * RotX(DegToRad(-0.3))),
+                                  Eigen::Vector3d(12.0, 10.0, 7.0));
+    const std::vector<Eigen::Vector3d> five = {
+        {0.2, 6.0, 3.0}, {24.8, 13.0, 3.1}, {9.0, 19.8, 2.9}, {16.0, 0.2, 3.0}, {15.2, 12.5, 3.05}};
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> ux(0.2, 24.8), uy(0.2, 19.8), uz(2.5, 3.5);
+    for (int i = 0; i < num_landmarks; ++i) {
+      s.landmark_ids.push_back("L" + std::to_string(i + 1));
+      s.landmarks.push_back(i < 5 ? five[static_cast<size_t>(i)] : Eigen::Vector3d(ux(rng), uy(rng), uz(rng)));
+    }
+    const double heights[8] = {0.8, 0.9, 1.0, 1.1, 1.2, 0.85, 0.95, 1.05};
+    for (int k = 0; k < 8; ++k) {
+      FacilityTruth f;
+      f.id = "F" + std::to_string(k + 1);
+      f.plant_from_facility = PlanarPose{Eigen::Vector3d(10.5, 10.0 + (k - 3.5) * 2.5, 0.0), kPi};
+      f.facility_from_marker = PlanarPose{Eigen::Vector3d(0.3, -0.2 + 0.05 * k, heights[k]), 0.0};
+      s.facilities.push_back(f);
+    }
+    return s;
+  }
+};
+
+// One fine-scan observation of a tag centre.
+struct TagObservation {
+  PanTilt reading;    // the set values the camera reports
+  PanTilt corrected;  // after the fitted Eq. 23 (the estimate of the real axis)
+  PanTilt real;       // where the axis really was (truth; renders the corners)
+  Eigen::Vector3d bearing = Eigen::Vector3d::UnitZ();  // BearingFromPanTilt(corrected)
+};
+
+struct MarkerObservation {
+  TagObservation tag;
+  std::vector<Eigen::Vector2d> corners_px;  // libapriltag order (ApriltagCornersInTag)
+  double height = 0.0;                      // nominal marker height in the plant
+};
+
+struct Capture {
+  std::vector<TagObservation> landmarks;
+  std::vector<Eigen::Vector3d> surveyed;  // landmark positions as surveyed (with survey error)
+  std::vector<MarkerObservation> markers;
+  AxisCorrectionFit tilt_fit;
+  double tilt_fit_sigma_max = 0.0;  // max sigma of the fitted correction over the observed tilts, radians
+  std::vector<PlanarPose> true_facility;
+};
+
+class CaptureSimulator {
+ public:
+  CaptureSimulator(const PaperSetup& setup, const ErrorModel& model) : s_(setup), m_(model) {}
+
+  Capture Simulate(std::mt19937& rng) const {
+    std::normal_distribution<double> g(0.0, 1.0);
+    Capture cap;
+    // Calibration pairs and the Eq. 23 fit.
+    std::vector<std::pair<double, double>> pairs;
+    for (int deg = -90; deg <= 0; deg += 5) {
+      for (int r = 0; r < m_.calibration_repetitions; ++r) {
+        const double set = DegToRad(deg);
+        pairs.emplace_back(set, set + m_.tilt_slope * set + m_.tilt_bias + m_.repeatability_sigma * g(rng));
+      }
+    }
+    cap.tilt_fit = FitTiltCorrection(pairs).value();
+    // Line-fit covariance sigma^2 (X^T X)^-1 for [a, b] to predict the residual.
+    Eigen::Matrix2d xtx = Eigen::Matrix2d::Zero();
+    for (const auto& p : pairs) {
+      const Eigen::Vector2d row(p.first, 1.0);
+      xtx += row * row.transpose();
+    }
+    fit_cov_ = m_.repeatability_sigma * m_.repeatability_sigma * xtx.inverse();
+    const Rigid3d camera_from_plant = Inverse(s_.plant_from_camera);
+    for (size_t i = 0; i < s_.landmarks.size(); ++i) {
+      cap.landmarks.push_back(Observe(camera_from_plant * s_.landmarks[i], cap.tilt_fit, rng));
+      cap.surveyed.push_back(s_.landmarks[i] + m_.survey_sigma * Eigen::Vector3d(g(rng), g(rng), g(rng)));
+    }
+    const Intrinsics k = m_.Camera();
+    const auto corners_in_tag = ApriltagCornersInTag(m_.quad_edge);
+    for (const FacilityTruth& f : s_.facilities) {
+      PlanarPose mount = f.facility_from_marker;
+      mount.position.x() += m_.mounting_sigma * g(rng);
+      mount.position.y() += m_.mounting_sigma * g(rng);
+      mount.yaw += m_.mounting_yaw_sigma * g(rng);
+      const PlanarPose marker = f.plant_from_facility * mount;
+      MarkerObservation mo;
+      mo.height = f.facility_from_marker.position.z();
+      mo.tag = Observe(camera_from_plant * marker.position, cap.tilt_fit, rng);
+      const Rigid3d plant_from_view = s_.plant_from_camera * Rigid3d(CameraFromViewRotation(mo.tag.real), Eigen::Vector3d::Zero());
+      const Rigid3d view_from_plant = Inverse(plant_from_view);
+      for (const auto& c : corners_in_tag) {
+        const Eigen::Vector3d x = marker.position + RotZ(marker.yaw) * Eigen::Vector3d(c.x(), c.y(), 0.0);
+        Eigen::Vector2d px;
+        ProjectToPixel(k, view_from_plant * x, &px);
+        mo.corners_px.push_back(px + m_.corner_sigma_px * Eigen::Vector2d(g(rng), g(rng)));
+      }
+      cap.markers.push_back(mo);
+      cap.true_facility.push_back(f.plant_from_facility);
+    }
+    for (const auto* obs_list : {&cap.landmarks}) {
+      for (const auto& o : *obs_list) cap.tilt_fit_sigma_max = std::max(cap.tilt_fit_sigma_max, FitSigma(o.reading.tilt));
+    }
+    for (const auto& mo : cap.markers) cap.tilt_fit_sigma_max = std::max(cap.tilt_fit_sigma_max, FitSigma(mo.tag.reading.tilt));
+    return cap;
+  }
+
+  // Sigma of the fitted tilt correction at reading `tilt` (radians).
+  double FitSigma(double tilt) const {
+    const Eigen::Vector2d row(tilt, 1.0);
+    return std::sqrt(std::max(0.0, row.dot(fit_cov_ * row)));
+  }
+  const ErrorModel& model() const { return m_; }
+
+ private:
+  TagObservation Observe(const Eigen::Vector3d& x_in_camera, const AxisCorrectionFit& fit, std::mt19937& rng) const {
+    std::normal_distribution<double> g(0.0, 1.0);
+    const PanTilt truth = PanTiltFromBearing(x_in_camera);
+    const double ep = m_.repeatability_sigma * g(rng);
+    const double et = m_.repeatability_sigma * g(rng);
+    auto quantise = [&](double v) { return m_.readout_step > 0.0 ? m_.readout_step * std::round(v / m_.readout_step) : v; };
+    TagObservation o;
+    // Real axis = S + a S + b + e  ->  the set value that centres the tag.
+    o.reading.pan = quantise(truth.pan - ep);
+    o.reading.tilt = quantise((truth.tilt - et - m_.tilt_bias) / (1.0 + m_.tilt_slope));
+    o.real.pan = o.reading.pan + ep;
+    o.real.tilt = o.reading.tilt + m_.tilt_slope * o.reading.tilt + m_.tilt_bias + et;
+    o.corrected.pan = o.reading.pan;
+    o.corrected.tilt = o.reading.tilt + fit.tilt_slope * o.reading.tilt + fit.tilt_bias;
+    o.bearing = BearingFromPanTilt(o.corrected);
+    return o;
+  }
+
+  PaperSetup s_;
+  ErrorModel m_;
+  mutable Eigen::Matrix2d fit_cov_ = Eigen::Matrix2d::Zero();
+};
+
+// ---- the three pipelines -------------------------------------------------
+
+enum class Method { kPaper, kAdjusted, kOpenGv };
+inline const char* MethodName(Method m) {
+  return m == Method::kPaper ? "paper" : m == Method::kAdjusted ? "adjusted" : "opengv";
+}
+
+struct FacilityResult {
+  PlanarPose plant_from_facility;
+  double predicted_sigma_radial = std::nan("");  // sqrt(sigma_x^2 + sigma_y^2), metres
+  double predicted_sigma_yaw = std::nan("");
+};
+
+struct CaptureResult {
+  Rigid3d plant_from_camera;
+  std::vector<FacilityResult> facilities;
+};
+
+struct PipelineInputs {
+  const PaperSetup* setup = nullptr;
+  const CaptureSimulator* sim = nullptr;
+};
+
+inline std::vector<LandmarkObservation> AdjustedInputs(const PaperSetup& s, const Capture& cap, const ErrorModel& m,
+                                                       const CaptureSimulator& sim) {
+  std::vector<LandmarkObservation> out;
+  const double sigma = std::max(m.ReadingSigma(), DegToRad(1e-4));
+  for (size_t i = 0; i < cap.landmarks.size(); ++i) {
+    LandmarkObservation l;
+    l.id = s.landmark_ids[i];
+    l.position_in_plant = cap.surveyed[i];
+    l.survey_sigma = Eigen::Vector3d::Constant(std::max(m.survey_sigma, 1e-4));
+    l.bearing_in_camera = cap.landmarks[i].bearing;
+    l.sigma_pan = sigma;
+    const double fit_sigma = sim.FitSigma(cap.landmarks[i].reading.tilt);
+    l.sigma_tilt = std::sqrt(sigma * sigma * (1.0 + m.tilt_slope) * (1.0 + m.tilt_slope) + fit_sigma * fit_sigma);
+    out.push_back(l);
+  }
+  return out;
+}
+
+// Yaw of a face-up marker from its 4 corners without decomposing the
+// homography: each corner pixel is back-projected (BearingFromPixel at the
+// corrected pan/tilt), intersected with the plane z = h in the plant, and the
+// 2D rotation between the tag-frame corners and these plant points is the
+// least-squares (Procrustes) one: yaw = atan2(sum a x b, sum a . b) over the
+// centred point sets. Exact without noise at any tilt and image position, and
+// immune to the planar-pose ambiguity that makes the full decomposition of a
+// nearly fronto-parallel tag at long focal length unstable (its tilt, and with
+// it the yaw of R_PM's x axis, is poorly fixed by 0.2 px of corner noise).
+inline Result<double> FlatMarkerYaw(const std::vector<Eigen::Vector2d>& corners_px, const Intrinsics& k, const PanTilt& pt,
+                                    const Rigid3d& plant_from_camera, double height, double quad_edge) {
+  const auto in_tag = ApriltagCornersInTag(quad_edge);
+  const Eigen::Matrix3d r = plant_from_camera.RotationMatrix();
+  const Eigen::Vector3d c = plant_from_camera.translation;
+  std::array<Eigen::Vector2d, 4> in_plant;
+  for (size_t i = 0; i < 4; ++i) {
+    const Eigen::Vector3d w = r * BearingFromPixel(pt, k, corners_px[i]);
+    if (!(w.z() < -1e-9)) return MakeError(ErrorCode::kDegenerate, "flat marker yaw: a corner ray does not go down");
+    const double s = (height - c.z()) / w.z();
+    in_plant[i] = (c + s * w).head<2>();
+  }
+  Eigen::Vector2d ma = Eigen::Vector2d::Zero(), mb = Eigen::Vector2d::Zero();
+  for (size_t i = 0; i < 4; ++i) {
+    ma += in_tag[i];
+    mb += in_plant[i];
+  }
+  ma /= 4.0;
+  mb /= 4.0;
+  double cross = 0.0, dot = 0.0;
+  for (size_t i = 0; i < 4; ++i) {
+    const Eigen::Vector2d a = in_tag[i] - ma, b = in_plant[i] - mb;
+    cross += a.x() * b.y() - a.y() * b.x();
+    dot += a.dot(b);
+  }
+  return std::atan2(cross, dot);
+}
+
+// Marker yaw sigma from the corner noise: first-order propagation through the
+// whole homography chain by central differences over the 8 pixel coordinates.
+inline double MarkerYawSigma(const MarkerObservation& mo, const ErrorModel& m, const Rigid3d& plant_from_camera) {
+  if (m.corner_sigma_px <= 0.0) return 0.0;
+  double var = 0.0;
+  const double h = 1e-3;
+  for (size_t c = 0; c < 4; ++c) {
+    for (int axis = 0; axis < 2; ++axis) {
+      auto px_plus = mo.corners_px;
+      auto px_minus = mo.corners_px;
+      px_plus[c](axis) += h;
+      px_minus[c](axis) -= h;
+      const auto yp = FlatMarkerYaw(px_plus, m.Camera(), mo.tag.corrected, plant_from_camera, mo.height, m.quad_edge);
+      const auto ym = FlatMarkerYaw(px_minus, m.Camera(), mo.tag.corrected, plant_from_camera, mo.height, m.quad_edge);
+      if (!yp.ok() || !ym.ok()) return std::nan("");
+      const double d = WrapAngle(*yp - *ym) / (2.0 * h);
+      var += d * d * m.corner_sigma_px * m.corner_sigma_px;
+    }
+  }
+  return std::sqrt(var);
+}
+
+// Facilities from a camera pose (+ covariance) with the direct intersection
+// and the flat-marker yaw (FlatMarkerYaw); the prediction comes from facility_uncertainty.h.
+inline Result<CaptureResult> FacilitiesFromCamera(const PaperSetup& s, const Capture& cap, const ErrorModel& m,
+                                                  const CaptureSimulator& sim, const CameraPoseWithCovariance& cam,
+                                                  const std::vector<double>& yaw_sigmas) {
+  CaptureResult out;
+  out.plant_from_camera = cam.plant_from_camera;
+  const double sigma = m.ReadingSigma();
+  for (size_t k = 0; k < cap.markers.size(); ++k) {
+    const MarkerObservation& mo = cap.markers[k];
+    const auto yaw = FlatMarkerYaw(mo.corners_px, m.Camera(), mo.tag.corrected, cam.plant_from_camera, mo.height, m.quad_edge);
+    if (!yaw.ok()) return yaw.error();
+    MarkerSighting sighting;
+    sighting.bearing_in_camera = mo.tag.bearing;
+    sighting.sigma_pan = sigma;
+    const double fit_sigma = sim.FitSigma(mo.tag.reading.tilt);
+    sighting.sigma_tilt = std::sqrt(sigma * sigma * (1.0 + m.tilt_slope) * (1.0 + m.tilt_slope) + fit_sigma * fit_sigma);
+    sighting.marker_height = mo.height;
+    sighting.marker_yaw_in_plant = *yaw;
+    sighting.sigma_marker_yaw = yaw_sigmas.empty() ? 0.0 : yaw_sigmas[k];
+    MarkerMounting mount;
+    mount.facility_from_marker = s.facilities[k].facility_from_marker;
+    mount.sigma_position = m.mounting_sigma;
+    mount.sigma_yaw = m.mounting_yaw_sigma;
+    const auto est = FacilityPoseWithCovariance(cam, sighting, mount);
+    if (!est.ok()) return est.error();
+    FacilityResult fr;
+    fr.plant_from_facility = PlanarPose{est->facility.position, est->facility.yaw};
+    fr.predicted_sigma_radial = est->facility.SigmaRadial();
+    fr.predicted_sigma_yaw = est->facility.SigmaYaw();
+    out.facilities.push_back(fr);
+  }
+  return out;
+}
+
+inline Result<Rigid3d> OpenGvResection(const std::vector<Eigen::Vector3d>& bearings, const std::vector<Eigen::Vector3d>& points) {
+  opengv::bearingVectors_t b(bearings.begin(), bearings.end());
+  opengv::points_t p(points.begin(), points.end());
+  opengv::absolute_pose::CentralAbsoluteAdapter adapter(b, p);
+  const size_t n = points.size();
+  double best = std::numeric_limits<double>::infinity();
+  opengv::transformation_t best_t;
+  // Kneip's P3P on every triplet (deterministic, like our exhaustive start),
+  // scored by the summed squared bearing error over all landmarks.
+  for (size_t i = 0; i < n && n <= 12; ++i) {
+    for (size_t j = i + 1; j < n; ++j) {
+      for (size_t k = j + 1; k < n; ++k) {
+        const std::vector<int> idx = {static_cast<int>(i), static_cast<int>(j), static_cast<int>(k)};
+        for (const auto& t : opengv::absolute_pose::p3p_kneip(adapter, idx)) {
+          double score = 0.0;
+          for (size_t m = 0; m < n; ++m) {
+            const Eigen::Vector3d f = (t.block<3, 3>(0, 0).transpose() * (points[m] - t.col(3))).normalized();
+            score += (f - bearings[m]).squaredNorm();
+          }
+          if (score < best) {
+            best = score;
+            best_t = t;
+          }
+        }
+      }
+    }
+  }
+  if (n > 12) {
+    best_t = opengv::absolute_pose::epnp(adapter);
+    best = 0.0;
+  }
+  if (!std::isfinite(best)) return MakeError(ErrorCode::kDegenerate, "opengv: no P3P solution");
+  adapter.sett(best_t.col(3));
+  adapter.setR(best_t.block<3, 3>(0, 0));
+  const opengv::transformation_t refined = opengv::absolute_pose::optimize_nonlinear(adapter);
+  return Rigid3d(Eigen::Matrix3d(refined.block<3, 3>(0, 0)), Eigen::Vector3d(refined.col(3)));
+}
+
+// The paper: Donner + Helmert, the paper's plane intersection, Eq. 18-19 yaw.
+inline Result<CaptureResult> RunPaper(const PaperSetup& s, const Capture& cap, const ErrorModel& m) {
+  std::vector<plantshadow::LandmarkBearing> lb;
+  for (size_t i = 0; i < cap.landmarks.size(); ++i) {
+    plantshadow::LandmarkBearing l;
+    l.id = s.landmark_ids[i];
+    l.x_in_plant = cap.surveyed[i];
+    l.bearing_in_camera = cap.landmarks[i].bearing;
+    lb.push_back(l);
+  }
+  const auto res = SolveDonnerResection(lb);
+  if (!res.ok()) return res.error();
+  const auto base = BasePlaneFromLandmarks(res->plant_from_camera_sim3, cap.surveyed);
+  if (!base.ok()) return base.error();
+  CaptureResult out;
+  out.plant_from_camera = res->plant_from_camera;
+  const auto corners = ApriltagCornersInTag(m.quad_edge);
+  const std::vector<Eigen::Vector2d> in_tag(corners.begin(), corners.end());
+  const Eigen::Matrix3d r = res->plant_from_camera.RotationMatrix();
+  for (size_t k = 0; k < cap.markers.size(); ++k) {
+    const MarkerObservation& mo = cap.markers[k];
+    const auto pos = IntersectPaper(res->plant_from_camera_sim3, *base, mo.tag.bearing, mo.height, s.facilities[k].id);
+    if (!pos.ok()) return pos.error();
+    const auto yaw = MarkerYawFromCorners(in_tag, mo.corners_px, m.Camera(), mo.tag.corrected, r);
+    if (!yaw.ok()) return yaw.error();
+    const PlanarPose marker{pos->x_in_plant, yaw->paper_yaw};
+    FacilityResult fr;
+    fr.plant_from_facility = marker * Inverse(s.facilities[k].facility_from_marker);
+    out.facilities.push_back(fr);
+  }
+  return out;
+}
+
+inline Result<CaptureResult> RunAdjusted(const PaperSetup& s, const Capture& cap, const ErrorModel& m,
+                                         const CaptureSimulator& sim, const std::vector<double>& yaw_sigmas,
+                                         CameraPoseWithCovariance* camera_out = nullptr) {
+  const auto res = SolveAdjustedResection(AdjustedInputs(s, cap, m, sim));
+  if (!res.ok()) return res.error();
+  CameraPoseWithCovariance cam{res->plant_from_camera, res->covariance};
+  if (camera_out != nullptr) *camera_out = cam;
+  return FacilitiesFromCamera(s, cap, m, sim, cam, yaw_sigmas);
+}
+
+// OpenGV's pose, then the same facility solve as adjusted (with the adjusted
+// covariance for the prediction if `adjusted_camera` is given, else none).
+inline Result<CaptureResult> RunOpenGv(const PaperSetup& s, const Capture& cap, const ErrorModel& m,
+                                       const CaptureSimulator& sim, const std::vector<double>& yaw_sigmas) {
+  std::vector<Eigen::Vector3d> b, p;
+  for (size_t i = 0; i < cap.landmarks.size(); ++i) {
+    b.push_back(cap.landmarks[i].bearing);
+    p.push_back(cap.surveyed[i]);
+  }
+  const auto pose = OpenGvResection(b, p);
+  if (!pose.ok()) return pose.error();
+  CameraPoseWithCovariance cam{*pose, Eigen::Matrix<double, 6, 6>::Zero()};
+  auto out = FacilitiesFromCamera(s, cap, m, sim, cam, yaw_sigmas);
+  if (out.ok()) {
+    for (auto& f : out->facilities) f.predicted_sigma_radial = f.predicted_sigma_yaw = std::nan("");
+  }
+  return out;
+}
+
+}  // namespace plantshadow::bench
