@@ -2,8 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <sys/stat.h>
-
 #include "plantshadow/export/export_test_util.h"
 
 namespace plantshadow {
@@ -26,23 +24,25 @@ TEST(OutputSetTest, CommitWritesEveryFileAndNoStagingRemains) {
 }
 
 TEST(OutputSetTest, AFailedWriteLeavesTheEarlierSetWhole) {
-  if (::geteuid() == 0) GTEST_SKIP() << "root ignores file permissions; the failure cannot be provoked";
   const auto dir = testing::TempDir("outset_fail");
   OutputSet good;
   good.Add("a.txt", "old a");
   good.Add("z/b.txt", "old b");
   ASSERT_TRUE(good.Commit(dir).ok());
-  // A read-only sub-folder in the staging area's way: make the folder itself
-  // read-only so the staging folder cannot be created.
-  ::chmod(dir.c_str(), 0500);
+  // "x" is staged as a file, so staging "x/y" fails (even for root): the
+  // failure happens after a.txt of the new set was already staged.
   OutputSet next;
   next.Add("a.txt", "new a");
-  next.Add("z/b.txt", "new b");
+  next.Add("x", "a file");
+  next.Add("x/y", "cannot be staged");
   const Status s = next.Commit(dir);
-  ::chmod(dir.c_str(), 0700);
-  EXPECT_FALSE(s.ok());
+  ASSERT_FALSE(s.ok());
   EXPECT_EQ(testing::Slurp(dir / "a.txt"), "old a");
   EXPECT_EQ(testing::Slurp(dir / "z" / "b.txt"), "old b");
+  EXPECT_FALSE(std::filesystem::exists(dir / "x"));
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    EXPECT_EQ(e.path().filename().string().rfind(".staging", 0), std::string::npos) << e.path();
+  }
 }
 
 }  // namespace
