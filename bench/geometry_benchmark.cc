@@ -3,7 +3,9 @@
 // Every input is checked against the truth before it is timed: noise-free, each
 // method must recover the camera to 1e-6; on the noisy inputs that are timed,
 // within 50 mm / 0.2 deg. Floors (exit 1 if missed): adjusted resection with 5
-// landmarks <= 50 us; 1000 facility poses (+ sigma) <= 5 ms on one core.
+// landmarks <= 50 us; 1000 facility poses (+ sigma) <= 5 ms on one core. The
+// floors compare CPU time per iteration (single-threaded code), so that other
+// processes on a loaded machine do not decide them; wall time is printed too.
 // `--json FILE` is passed on as --benchmark_out=FILE --benchmark_out_format=json.
 #include <cmath>
 #include <cstdio>
@@ -175,7 +177,7 @@ class RecordingReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs) {
-      if (!r.error_occurred) times_us[r.benchmark_name()] = r.GetAdjustedRealTime() * Scale(r.time_unit);
+      if (!r.error_occurred) times_us[r.benchmark_name()] = r.GetAdjustedCPUTime() * Scale(r.time_unit);
     }
     ConsoleReporter::ReportRuns(runs);
   }
@@ -228,7 +230,7 @@ int main(int argc, char** argv) {
     auto it = reporter.times_us.find(name);
     if (it == reporter.times_us.end()) return;  // filtered out
     const bool pass = it->second <= limit_us;
-    std::printf("floor %-40s %10.2f us <= %.0f us: %s\n", name.c_str(), it->second, limit_us, pass ? "ok" : "MISSED");
+    std::printf("floor %-40s %10.2f us CPU <= %.0f us: %s\n", name.c_str(), it->second, limit_us, pass ? "ok" : "MISSED");
     ok = ok && pass;
   };
   floor("BM_Resection/adjusted/5", 50.0);
