@@ -1,0 +1,154 @@
+// `plantshadow flow`: material-flow analysis of an RTLS trace on a captured layout
+// (flow/flow_pipeline.h), and `plantshadow flow simulate`: a simulated trace with
+// its truth for a plant (flow/trace_sim.h), e.g. the shipped sample:
+//   plantshadow flow simulate --scenario learning-factory
+//     --trace scenarios/rtls/learning-factory.csv --truth scenarios/rtls/learning-factory-truth.csv
+// (one line; scripts/make-rtls-sample.sh runs it).
+#include <iostream>
+
+#include "command.h"
+#include "plantshadow/core/atomic_file.h"
+#include "plantshadow/flow/flow_pipeline.h"
+#include "plantshadow/flow/trace_sim.h"
+#include "plantshadow/plant/plant_file.h"
+#include "plantshadow/plant/scenarios.h"
+#include "plantshadow/survey/shadow.h"
+
+namespace plantshadow::cli {
+namespace {
+
+struct FlowArgs {
+  std::string shadow, rtls, out, format = "csv", columns, transform, fit_points, distance = "stations";
+  bool lenient = false, fit_scale = false;
+  double margin = 0.3, min_dwell = 10.0;
+  // simulate
+  std::string scenario, plant, trace_out, truth_out, shadow_out, sim_format = "csv";
+  int products = 8, steps = 5;
+  unsigned seed = 1;
+  double noise = 0.07, rate = 2.0, dwell_min = 30.0, dwell_max = 180.0, stagger = 60.0;
+  double start = 1765540800.0;  // 2025-12-12T12:00:00Z
+};
+
+int RunSimulate(const FlowArgs& a) {
+  if (a.scenario.empty() == a.plant.empty()) return Fail("flow simulate: give exactly one of --scenario or --plant");
+  Result<Plant> plant = a.scenario.empty() ? LoadPlantFile(a.plant) : LoadScenario(a.scenario);
+  if (!plant.ok()) return Fail(plant.error().ToString());
+  std::map<std::string, PlanarPose> poses;
+  for (const Facility& f : plant->facilities) {
+    if (plant->simulation && plant->simulation->plant_from_facility.count(f.id)) {
+      poses[f.id] = plant->simulation->plant_from_facility.at(f.id);
+    } else if (f.expected_plant_from_facility) {
+      poses[f.id] = *f.expected_plant_from_facility;
+    }
+  }
+  Result<FlowLayout> layout = BuildFlowLayoutFromPoses(*plant, poses, a.margin);
+  if (!layout.ok()) return Fail(layout.error().ToString());
+  TraceSimOptions o;
+  o.seed = a.seed;
+  o.noise_sigma = a.noise;
+  o.sample_rate_hz = a.rate;
+  std::vector<ProductRoute> routes =
+      MakeRandomRoutes(*layout, a.products, a.steps, a.start, a.stagger, a.dwell_min, a.dwell_max, a.seed);
+  for (ProductRoute& r : routes) r.path = a.distance == "straight" ? DistanceModel::kStraight : DistanceModel::kStationRoute;
+  Result<SimulatedTrace> sim = SimulateTrace(*layout, routes, o);
+  if (!sim.ok()) return Fail(sim.error().ToString());
+  const std::string trace = a.sim_format == "quuppa" ? SimulatedTraceToQuuppaJson(*sim) : SimulatedTraceToCsv(*sim, true);
+  if (Status st = WriteFileAtomically(a.trace_out, trace); !st.ok()) return Fail(st.error().ToString());
+  if (!a.truth_out.empty()) {
+    if (Status st = WriteFileAtomically(a.truth_out, SimulationTruthToCsv(*sim)); !st.ok()) return Fail(st.error().ToString());
+  }
+  if (!a.shadow_out.empty()) {
+    // A perfect capture: every facility at its true pose.
+    Shadow shadow;
+    shadow.plant_name = plant->name;
+    shadow.hall_name = plant->hall_name;
+    shadow.captured_at = "2025-12-12T12:00:00Z";
+    shadow.camera = "simulated truth (flow simulate)";
+    shadow.method = "adjusted";
+    shadow.strategy = "fast";
+    for (const Facility& f : plant->facilities) {
+      FacilityResult r;
+      r.id = f.id;
+      r.name = f.name;
+      r.kind = f.kind;
+      r.tag_id = f.tag_id;
+      r.found = poses.count(f.id) > 0;
+      if (r.found) r.plant_from_facility = poses.at(f.id);
+      shadow.facilities.push_back(r);
+    }
+    const std::filesystem::path dir = a.shadow_out;
+    if (Status st = WriteFileAtomically(dir / "layout.json", ShadowToJson(shadow)); !st.ok()) return Fail(st.error().ToString());
+    if (Status st = SavePlantFile(dir / "plant.yaml", *plant); !st.ok()) return Fail(st.error().ToString());
+  }
+  std::cout << "flow simulate: " << routes.size() << " products, " << sim->visits.size() << " visits, "
+            << sim->rows.size() << " rows (" << sim->duplicates << " duplicates, " << sim->out_of_order
+            << " out of order) -> " << a.trace_out << "\n";
+  return 0;
+}
+
+int RunAnalysis(const FlowArgs& a) {
+  if (a.shadow.empty() || a.rtls.empty() || a.out.empty()) return Fail("flow: --shadow, --rtls and --out are required");
+  FlowRunOptions o;
+  o.shadow_dir = a.shadow;
+  o.trace_path = a.rtls;
+  o.out_dir = a.out;
+  o.import.lenient = a.lenient;
+  o.import.format = a.format == "quuppa" ? RtlsFormat::kQuuppaJson : RtlsFormat::kCsv;
+  if (!a.columns.empty()) {
+    Result<CsvColumns> c = ParseColumnSpec(a.columns);
+    if (!c.ok()) return Fail(c.error().ToString());
+    o.import.columns = *c;
+  }
+  if (!a.transform.empty()) {
+    Result<Similarity2d> t = ParseTransformSpec(a.transform);
+    if (!t.ok()) return Fail(t.error().ToString());
+    o.plant_from_rtls = *t;
+  }
+  o.fit_points_path = a.fit_points;
+  o.fit_scale = a.fit_scale;
+  o.flow.margin = a.margin;
+  o.flow.min_dwell_s = a.min_dwell;
+  o.flow.speed_distance = a.distance == "straight" ? DistanceModel::kStraight : DistanceModel::kStationRoute;
+  Result<FlowRun> run = RunFlow(o);
+  if (!run.ok()) return Fail(run.error().ToString());
+  std::cout << run->summary << "wrote " << a.out << "/{visits.csv,transports.csv,facilities_flow.csv,heatmap.png,spaghetti.svg}\n";
+  return 0;
+}
+
+RunFn SetupFlow(CLI::App& sub) {
+  auto a = std::make_shared<FlowArgs>();
+  sub.add_option("--shadow", a->shadow, "Shadow folder: layout.json and plant.yaml");
+  sub.add_option("--rtls", a->rtls, "RTLS trace (CSV or Quuppa JSON)");
+  sub.add_option("--out", a->out, "Output folder");
+  sub.add_flag("--lenient", a->lenient, "Skip malformed rows (counted) instead of stopping");
+  sub.add_option("--format", a->format, "Trace format")->check(CLI::IsMember({"csv", "quuppa"}));
+  sub.add_option("--columns", a->columns, "CSV column names: tag=..,time=..,x=..,y=..");
+  auto* transform = sub.add_option("--transform", a->transform, "plant_from_rtls as x,y,yaw_deg[,scale]");
+  auto* fit = sub.add_option("--fit-points", a->fit_points, "CSV name,rtls_x,rtls_y,plant_x,plant_y to fit plant_from_rtls");
+  transform->excludes(fit);
+  sub.add_flag("--fit-scale", a->fit_scale, "Fit a scale too (similarity instead of rigid)");
+  sub.add_option("--margin", a->margin, "Zone margin around each footprint, metres")->check(CLI::NonNegativeNumber);
+  sub.add_option("--min-dwell", a->min_dwell, "Shortest visit, seconds")->check(CLI::PositiveNumber);
+  sub.add_option("--distance", a->distance, "Layout distance for speeds")->check(CLI::IsMember({"stations", "straight"}));
+  CLI::App* sim = sub.add_subcommand("simulate", "Simulate an RTLS trace (and its truth) for a plant");
+  sim->add_option("--scenario", a->scenario, "Built-in scenario name");
+  sim->add_option("--plant", a->plant, "Plant file");
+  sim->add_option("--trace", a->trace_out, "Trace file to write")->required();
+  sim->add_option("--truth", a->truth_out, "Truth CSV to write (visits and transports)");
+  sim->add_option("--shadow-out", a->shadow_out, "Also write a shadow folder at the true poses");
+  sim->add_option("--sim-format", a->sim_format, "Trace format")->check(CLI::IsMember({"csv", "quuppa"}));
+  sim->add_option("--products", a->products, "Number of products")->check(CLI::Range(1, 100000));
+  sim->add_option("--steps", a->steps, "Facilities per product route")->check(CLI::Range(1, 1000));
+  sim->add_option("--seed", a->seed, "Random seed");
+  sim->add_option("--noise", a->noise, "RTLS noise sigma per axis, metres")->check(CLI::NonNegativeNumber);
+  sim->add_option("--rate", a->rate, "Samples per second per tag")->check(CLI::PositiveNumber);
+  sim->add_option("--path", a->distance, "Product paths")->check(CLI::IsMember({"stations", "straight"}));
+  sim->add_option("--margin", a->margin, "Zone margin, metres")->check(CLI::NonNegativeNumber);
+  return [a, sim] { return sim->parsed() ? RunSimulate(*a) : RunAnalysis(*a); };
+}
+
+}  // namespace
+
+PLANTSHADOW_COMMAND(flow, "flow", "Material flow from an RTLS trace on the captured layout", SetupFlow);
+
+}  // namespace plantshadow::cli
