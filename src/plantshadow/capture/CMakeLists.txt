@@ -1,0 +1,3 @@
+plantshadow_library(capture
+  DEPS plantshadow_core plantshadow_plant plantshadow_vision plantshadow_camera plantshadow_camera_sim
+       plantshadow_scan plantshadow_survey)

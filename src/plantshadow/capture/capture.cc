@@ -1,0 +1,88 @@
+#include "plantshadow/capture/capture.h"
+
+#include <chrono>
+#include <ctime>
+
+#include "plantshadow/camera/camera_uri.h"
+#include "plantshadow/camera/sim/sim_ptz_camera.h"
+#include "plantshadow/core/atomic_file.h"
+#include "plantshadow/core/log.h"
+#include "plantshadow/survey/plan_svg.h"
+#include "plantshadow/survey/report.h"
+
+namespace plantshadow {
+
+std::string UtcTimestamp() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+Result<std::unique_ptr<PtzCamera>> OpenCamera(const Plant& plant, const std::string& uri,
+                                              std::optional<unsigned> seed) {
+  const std::string chosen = uri.empty() ? plant.camera.uri : uri;
+  auto parsed = ParseCameraUri(chosen);
+  if (!parsed.ok()) return parsed.error();
+  if (parsed->scheme != CameraUri::Scheme::kSim) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "camera " + Redact(chosen) + ": this build opens only sim: cameras here; use the driver commands");
+  }
+  if (!plant.simulation)
+    return MakeError(ErrorCode::kInvalidArgument,
+                     plant.source_path + ": camera sim: needs a simulation section in the plant file");
+  Plant simulated = plant;
+  if (seed) simulated.simulation->seed = *seed;
+  auto camera = SimPtzCamera::Create(simulated);
+  if (!camera.ok()) return camera.error();
+  return std::unique_ptr<PtzCamera>(std::move(*camera));
+}
+
+Result<CaptureResult> RunCapture(const Plant& plant, PtzCamera& camera, AprilTagDetector& detector,
+                                 const CaptureOptions& options) {
+  const CameraProfile profile = options.profile.value_or(DefaultCameraProfile());
+  PS_RETURN_IF_ERROR(profile.Check());
+  ScanContext ctx{camera, detector, profile.zoom, profile.ApproachCorrection(), plant, options.progress};
+  ScanOptions scan = DefaultScanOptions(options.strategy);
+  scan.angular_sigma = profile.ReadingSigma();
+  scan.seed = options.seed.value_or(plant.simulation ? plant.simulation->seed : 0u);
+  auto observations = RunScan(ctx, scan);
+  if (!observations.ok()) return observations.error().WithContext("scan with " + camera.Describe());
+  auto result = SolveRecorded(plant, *observations, options.method);
+  if (!result.ok()) return result.error();
+  return result;
+}
+
+Result<CaptureResult> SolveRecorded(const Plant& plant, const Observations& observations, SolveMethod method) {
+  SolveOptions solve;
+  solve.method = method;
+  auto solution = SolveShadow(plant, observations, solve);
+  if (!solution.ok()) return solution.error();
+  CaptureResult result{observations, *solution, ""};
+  result.solution.shadow.captured_at = UtcTimestamp();
+  for (int id : observations.missing_tags)
+    result.solution.messages.push_back("tag " + std::to_string(id) + " was not found");
+  for (int id : observations.unknown_tags)
+    result.solution.messages.push_back("tag " + std::to_string(id) + " was seen but is in no list of the plant");
+  result.report_json = ReportJson(plant, observations, result.solution.shadow, result.solution.messages);
+  return result;
+}
+
+Status WriteCaptureOutputs(const std::filesystem::path& dir, const std::string& plant_yaml, const Plant& plant,
+                           const CaptureResult& capture) {
+  const Shadow& shadow = capture.solution.shadow;
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"plant.yaml", plant_yaml},
+      {"observations.json", ObservationsToJson(capture.observations)},
+      {"layout.json", ShadowToJson(shadow)},
+      {"facilities.csv", FacilitiesCsv(shadow)},
+      {"report.json", capture.report_json},
+      {"plan.svg", PlanSvg(plant, shadow)},
+  };
+  for (const auto& [name, text] : files) PS_RETURN_IF_ERROR(WriteFileAtomically(dir / name, text));
+  return Status::Ok();
+}
+
+}  // namespace plantshadow

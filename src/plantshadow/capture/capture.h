@@ -1,0 +1,61 @@
+// Capture: one whole capture of a plant — open the camera, scan, solve — and
+// its output folder.
+//
+// OpenCamera: `sim:` is the plant file's virtual camera (its simulation
+// section, the seed overridable); the real drivers (vapix://, onvif://) are
+// opened through the same interface. The capture code below never learns which.
+//
+// WriteCaptureOutputs writes, each file atomically (temp file + rename):
+//   plant.yaml (the plant file used), observations.json, layout.json,
+//   facilities.csv, report.json, plan.svg
+// Everything is computed before the first file is written, so a capture that
+// fails (camera error, too few landmarks) leaves an earlier shadow untouched.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "plantshadow/camera/camera_profile.h"
+#include "plantshadow/camera/ptz_camera.h"
+#include "plantshadow/plant/plant.h"
+#include "plantshadow/scan/observations.h"
+#include "plantshadow/scan/scan.h"
+#include "plantshadow/survey/solve.h"
+#include "plantshadow/vision/apriltag_detector.h"
+
+namespace plantshadow {
+
+struct CaptureOptions {
+  ScanStrategy strategy = ScanStrategy::kFast;
+  SolveMethod method = SolveMethod::kAdjusted;
+  std::string camera_uri;           // empty: the plant file's
+  std::optional<unsigned> seed;     // the virtual camera's seed (default: the plant file's)
+  std::optional<CameraProfile> profile;  // default: DefaultCameraProfile()
+  ProgressFn progress;
+};
+
+struct CaptureResult {
+  Observations observations;
+  Solution solution;
+  std::string report_json;
+};
+
+Result<std::unique_ptr<PtzCamera>> OpenCamera(const Plant& plant, const std::string& uri,
+                                              std::optional<unsigned> seed);
+
+// Scans with `camera` and solves.
+Result<CaptureResult> RunCapture(const Plant& plant, PtzCamera& camera, AprilTagDetector& detector,
+                                 const CaptureOptions& options);
+
+// Re-solves recorded observations (`plantshadow solve`).
+Result<CaptureResult> SolveRecorded(const Plant& plant, const Observations& observations, SolveMethod method);
+
+Status WriteCaptureOutputs(const std::filesystem::path& dir, const std::string& plant_yaml, const Plant& plant,
+                           const CaptureResult& capture);
+
+// Now in ISO 8601 UTC, e.g. 2026-12-12T12:00:00Z.
+std::string UtcTimestamp();
+
+}  // namespace plantshadow

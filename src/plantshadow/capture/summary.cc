@@ -1,0 +1,76 @@
+#include "plantshadow/capture/summary.h"
+
+#include <cmath>
+#include <cstdio>
+#include <set>
+#include <sstream>
+
+#include "plantshadow/core/units.h"
+#include "plantshadow/survey/report.h"
+
+namespace plantshadow {
+namespace {
+
+std::string Fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+}  // namespace
+
+std::string CaptureSummary(const Plant& plant, const CaptureResult& capture) {
+  const Shadow& shadow = capture.solution.shadow;
+  const Observations& obs = capture.observations;
+  const bool truth = obs.clock == "virtual" && plant.simulation.has_value();
+  const std::optional<Accuracy> acc = truth ? CompareWithTruth(shadow, plant.simulation) : std::nullopt;
+  std::ostringstream out;
+  out << "plantshadow capture of \"" << plant.name << "\" with " << shadow.camera << " (strategy " << shadow.strategy
+      << ", method " << shadow.method << ")\n\n";
+  out << "facility            x [m]     y [m]   yaw [deg]  sigma_xy [mm]  sigma_yaw [deg]";
+  if (acc) out << "  error_xy [mm]  error_yaw [deg]";
+  out << "\n";
+  for (const auto& f : shadow.facilities) {
+    char line[256];
+    if (!f.found) {
+      std::snprintf(line, sizeof line, "%-16.16s  not seen\n", f.id.c_str());
+      out << line;
+      continue;
+    }
+    std::snprintf(line, sizeof line, "%-16.16s %8.3f  %8.3f  %9.2f  %13.1f  %15.2f", f.id.c_str(),
+                  f.plant_from_facility.position.x(), f.plant_from_facility.position.y(),
+                  RadToDeg(f.plant_from_facility.yaw), std::sqrt(f.covariance(0, 0) + f.covariance(1, 1)) * 1e3,
+                  RadToDeg(f.SigmaYaw()));
+    out << line;
+    if (acc) {
+      for (const auto& e : acc->facilities) {
+        if (e.id != f.id) continue;
+        std::snprintf(line, sizeof line, "  %13.1f  %15.2f", e.xy_error * 1e3, RadToDeg(e.yaw_error));
+        out << line;
+      }
+    }
+    out << "\n";
+  }
+  std::set<int> fine;
+  for (const auto& t : obs.tags)
+    if (t.phase == "fine") fine.insert(t.tag_id);
+  const double per_marker = fine.empty() ? 0.0 : obs.fine_scan_seconds / static_cast<double>(fine.size());
+  const int markers = static_cast<int>(plant.landmarks.size() + plant.facilities.size());
+  out << "\n                        this capture        paper (Hermann et al. 2023)\n";
+  if (acc) {
+    out << "max XY error            " << Fmt("%8.1f mm", acc->max_xy_error * 1e3) << "         47 mm\n";
+    out << "RMS XY error            " << Fmt("%8.1f mm", acc->rms_xy_error * 1e3) << "         -\n";
+    out << "max |yaw| error         " << Fmt("%8.2f deg", RadToDeg(acc->max_abs_yaw_error))
+        << "        about 1 deg (-1 .. +0.9)\n";
+  }
+  out << "rough scan              " << Fmt("%8.1f s", obs.rough_scan_seconds) << "          about 180 s\n";
+  out << "fine scan per marker    " << Fmt("%8.2f s", per_marker) << "          8.14 s\n";
+  out << "total for " << markers << " markers     " << Fmt("%8.1f s", obs.TotalSeconds()) << "          "
+      << Fmt("%.0f s", 180.0 + 8.14 * markers) << " (180 s + 8.14 s/marker)\n";
+  out << "markers found           " << fine.size() << " of " << markers << "\n";
+  out << "clock                   " << obs.clock << (obs.clock == "virtual" ? " (camera seconds)" : "") << "\n";
+  for (const auto& m : capture.solution.messages) out << "note: " << m << "\n";
+  return out.str();
+}
+
+}  // namespace plantshadow
