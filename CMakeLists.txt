@@ -33,6 +33,8 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(CURL REQUIRED)
 find_package(OpenSSL REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(SQLite3 REQUIRED)
+pkg_check_modules(MOSQUITTO REQUIRED IMPORTED_TARGET libmosquitto)
 
 if(PLANTSHADOW_BUILD_TESTS)
   enable_testing()
@@ -44,7 +46,7 @@ if(PLANTSHADOW_BUILD_BENCHMARKS)
 endif()
 
 # One library per concern, lowest layer first (docs/architecture.md).
-set(PLANTSHADOW_LAYERS core geometry plant vision camera scan survey export capture flow history server)
+set(PLANTSHADOW_LAYERS core geometry plant vision camera scan survey export capture calibrate watch flow history server)
 add_subdirectory(src/plantshadow)
 add_subdirectory(apps/plantshadow)
 if(PLANTSHADOW_BUILD_BENCHMARKS)

@@ -12,6 +12,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libsqlite3-dev libassimp-dev libtinygltf-dev libcairo2-dev
   libmosquitto-dev
+  mosquitto chromium
   libgtest-dev libgmock-dev libbenchmark-dev
   libxml2-utils
 )
