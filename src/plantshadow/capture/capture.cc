@@ -3,8 +3,6 @@
 #include <chrono>
 #include <ctime>
 
-#include "plantshadow/camera/camera_uri.h"
-#include "plantshadow/camera/sim/sim_ptz_camera.h"
 #include "plantshadow/core/atomic_file.h"
 #include "plantshadow/core/log.h"
 #include "plantshadow/survey/plan_svg.h"
@@ -19,25 +17,6 @@ std::string UtcTimestamp() {
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
-}
-
-Result<std::unique_ptr<PtzCamera>> OpenCamera(const Plant& plant, const std::string& uri,
-                                              std::optional<unsigned> seed) {
-  const std::string chosen = uri.empty() ? plant.camera.uri : uri;
-  auto parsed = ParseCameraUri(chosen);
-  if (!parsed.ok()) return parsed.error();
-  if (parsed->scheme != CameraUri::Scheme::kSim) {
-    return MakeError(ErrorCode::kInvalidArgument,
-                     "camera " + Redact(chosen) + ": this build opens only sim: cameras here; use the driver commands");
-  }
-  if (!plant.simulation)
-    return MakeError(ErrorCode::kInvalidArgument,
-                     plant.source_path + ": camera sim: needs a simulation section in the plant file");
-  Plant simulated = plant;
-  if (seed) simulated.simulation->seed = *seed;
-  auto camera = SimPtzCamera::Create(simulated);
-  if (!camera.ok()) return camera.error();
-  return std::unique_ptr<PtzCamera>(std::move(*camera));
 }
 
 Result<CaptureResult> RunCapture(const Plant& plant, PtzCamera& camera, AprilTagDetector& detector,

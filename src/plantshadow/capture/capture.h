@@ -1,9 +1,10 @@
 // Capture: one whole capture of a plant — open the camera, scan, solve — and
 // its output folder.
 //
-// OpenCamera: `sim:` is the plant file's virtual camera (its simulation
-// section, the seed overridable); the real drivers (vapix://, onvif://) are
-// opened through the same interface. The capture code below never learns which.
+// OpenCamera (open_camera.h): `sim:` is the plant file's virtual camera (its
+// simulation section, the seed overridable); the real drivers (vapix://,
+// onvif://) are opened through the same interface. The capture code below never
+// learns which.
 //
 // WriteCaptureOutputs writes, each file atomically (temp file + rename):
 //   plant.yaml (the plant file used), observations.json, layout.json,
@@ -19,6 +20,7 @@
 
 #include "plantshadow/camera/camera_profile.h"
 #include "plantshadow/camera/ptz_camera.h"
+#include "plantshadow/capture/open_camera.h"
 #include "plantshadow/plant/plant.h"
 #include "plantshadow/scan/observations.h"
 #include "plantshadow/scan/scan.h"
@@ -41,9 +43,6 @@ struct CaptureResult {
   Solution solution;
   std::string report_json;
 };
-
-Result<std::unique_ptr<PtzCamera>> OpenCamera(const Plant& plant, const std::string& uri,
-                                              std::optional<unsigned> seed);
 
 // Scans with `camera` and solves.
 Result<CaptureResult> RunCapture(const Plant& plant, PtzCamera& camera, AprilTagDetector& detector,

@@ -3,4 +3,4 @@
 plantshadow_library(server_emulator
   DEPS plantshadow_camera plantshadow_camera_onvif plantshadow_camera_vapix plantshadow_core
        PkgConfig::HTTPLIB OpenSSL::Crypto pugixml::pugixml opencv_core opencv_imgcodecs Threads::Threads
-  TEST_DEPS plantshadow_camera_sim plantshadow_plant plantshadow_vision)
+  TEST_DEPS plantshadow_camera_sim plantshadow_plant plantshadow_vision plantshadow_capture)

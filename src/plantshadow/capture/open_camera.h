@@ -1,0 +1,50 @@
+// OpenCamera: the camera a capture (or a calibration) talks to, from its URI
+// (camera/camera_uri.h), behind the PtzCamera interface.
+//
+//   sim:[SPEC]                        the plant file's virtual camera (its simulation
+//                                     section; `seed` overrides the file's seed)
+//   vapix://USER@HOST[:PORT]          VapixCamera (camera/vapix/vapix_camera.h), connected
+//   onvif://USER@HOST[:PORT][/PATH]   OnvifCamera (camera/onvif/onvif_camera.h), connected
+//
+// Contract:
+// - An empty `uri` means the plant file's camera.uri.
+// - vapix/onvif: the password comes from LoadCameraPassword (the environment
+//   variable PLANTSHADOW_CAMERA_PASSWORD, else `options.credentials_file`, mode
+//   0600). It is handed to the driver only; no message, Describe() or file holds it
+//   (Describe() is "vapix://USER@HOST:PORT" / "onvif://USER@HOST:PORT/PATH").
+// - The real drivers are connected before they are returned (reachability and
+//   credentials checked): a wrong password is a kAuth error, nobody answering a
+//   kTimeout, both naming the camera and the step.
+// - Errors: a bad URI (kInvalidArgument), `sim:` without a simulation section,
+//   no password (kAuth), the driver's connection errors.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "plantshadow/camera/onvif/onvif_camera.h"
+#include "plantshadow/camera/ptz_camera.h"
+#include "plantshadow/camera/vapix/vapix_camera.h"
+#include "plantshadow/core/error.h"
+#include "plantshadow/plant/plant.h"
+
+namespace plantshadow {
+
+struct OpenCameraOptions {
+  std::optional<unsigned> seed;                        // sim: only
+  std::optional<std::filesystem::path> credentials_file;  // vapix/onvif, if the environment has no password
+  VapixOptions vapix;  // defaults suit a real Axis camera (settle delay 0.15 s)
+  OnvifOptions onvif;
+  Status Check() const;
+};
+
+Result<std::unique_ptr<PtzCamera>> OpenCamera(const Plant& plant, const std::string& uri,
+                                              const OpenCameraOptions& options);
+
+// The same with default driver options (what `capture` uses unless told otherwise).
+Result<std::unique_ptr<PtzCamera>> OpenCamera(const Plant& plant, const std::string& uri,
+                                              std::optional<unsigned> seed);
+
+}  // namespace plantshadow

@@ -1,0 +1,120 @@
+// End to end: a whole capture (rough scan, fine scan, solve) through the real
+// drivers over loopback HTTP against the emulator serving the virtual camera gives
+// the facility poses of the same capture on the virtual camera directly.
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "plantshadow/camera/camera_uri.h"
+#include "plantshadow/camera/sim/sim_ptz_camera.h"
+#include "plantshadow/capture/capture.h"
+#include "plantshadow/capture/open_camera.h"
+#include "plantshadow/capture/resume.h"
+#include "plantshadow/core/atomic_file.h"
+#include "plantshadow/core/units.h"
+#include "plantshadow/plant/scenarios.h"
+#include "plantshadow/server/emulator/camera_emulator.h"
+
+namespace plantshadow {
+namespace {
+
+constexpr const char* kUser = "operator";
+constexpr const char* kPassword = "capture-pw-7";
+constexpr unsigned kSeed = 11;
+
+AprilTagDetector& Detector() {
+  static AprilTagDetector detector = std::move(AprilTagDetector::Create({}).value());
+  return detector;
+}
+
+Plant PaperLine() {
+  Plant plant = LoadScenario("paper-line").value();
+  plant.simulation->seed = kSeed;
+  return plant;
+}
+
+std::unique_ptr<CameraEmulator> Serve(PtzCamera& camera, CameraEmulatorOptions::Protocol protocol,
+                                      CameraEmulatorOptions options = {}) {
+  options.protocol = protocol;
+  options.user = kUser;
+  options.password = kPassword;
+  options.time_scale = 0.005;
+  auto emulator = CameraEmulator::Start(camera, options);
+  PS_CHECK(emulator.ok(), emulator.ok() ? "" : emulator.error().ToString());
+  return std::move(emulator).value();
+}
+
+OpenCameraOptions FastDrivers() {
+  OpenCameraOptions o;
+  o.vapix.poll_interval_s = 0.002;
+  o.vapix.settle_delay_s = 0.0;  // the emulator's frames are rendered at rest
+  o.vapix.http.backoff_initial_s = 0.01;
+  o.onvif.poll_interval_s = 0.002;
+  o.onvif.settle_delay_s = 0.0;
+  o.onvif.http.backoff_initial_s = 0.01;
+  return o;
+}
+
+std::string Uri(const char* scheme, const CameraEmulator& emulator) {
+  return std::string(scheme) + "://" + kUser + "@127.0.0.1:" + std::to_string(emulator.port());
+}
+
+const CaptureResult& DirectCapture() {
+  static const CaptureResult result = [] {
+    const Plant plant = PaperLine();
+    auto camera = OpenCamera(plant, "sim:", kSeed);
+    PS_CHECK(camera.ok(), "sim camera");
+    auto capture = RunCapture(plant, **camera, Detector(), {});
+    PS_CHECK(capture.ok(), capture.ok() ? "" : capture.error().ToString());
+    return *capture;
+  }();
+  return result;
+}
+
+void ExpectSamePoses(const CaptureResult& a, const CaptureResult& b) {
+  ASSERT_EQ(a.solution.shadow.facilities.size(), b.solution.shadow.facilities.size());
+  for (size_t i = 0; i < a.solution.shadow.facilities.size(); ++i) {
+    const auto& fa = a.solution.shadow.facilities[i];
+    const auto& fb = b.solution.shadow.facilities[i];
+    ASSERT_EQ(fa.id, fb.id);
+    const double dxy = (fa.plant_from_facility.position - fb.plant_from_facility.position).head<2>().norm();
+    const double dyaw = std::abs(std::remainder(fa.plant_from_facility.yaw - fb.plant_from_facility.yaw, 2 * kPi));
+    EXPECT_LT(dxy, 0.001) << fa.id;
+    EXPECT_LT(RadToDeg(dyaw), 0.05) << fa.id;
+    std::cout << fa.id << ": dxy " << dxy * 1000 << " mm, dyaw " << RadToDeg(dyaw) << " deg\n";
+  }
+}
+
+class CaptureThroughEmulator : public ::testing::TestWithParam<CameraEmulatorOptions::Protocol> {};
+
+TEST_P(CaptureThroughEmulator, GivesTheSamePosesAsTheVirtualCameraDirectly) {
+  const CaptureResult& direct = DirectCapture();
+  const Plant plant = PaperLine();
+  auto served = SimPtzCamera::Create(plant);
+  ASSERT_TRUE(served.ok());
+  auto emulator = Serve(**served, GetParam());
+  ::setenv(kCameraPasswordEnv, kPassword, 1);
+  const bool vapix = GetParam() == CameraEmulatorOptions::Protocol::kVapix;
+  auto camera = OpenCamera(plant, Uri(vapix ? "vapix" : "onvif", *emulator), FastDrivers());
+  ::unsetenv(kCameraPasswordEnv);
+  ASSERT_TRUE(camera.ok()) << camera.error().ToString();
+  EXPECT_EQ((*camera)->Describe().find(kPassword), std::string::npos);
+  auto capture = RunCapture(plant, **camera, Detector(), {});
+  ASSERT_TRUE(capture.ok()) << capture.error().ToString();
+  EXPECT_EQ(capture->observations.clock, "wall");
+  EXPECT_EQ(capture->observations.missing_tags, direct.observations.missing_tags);
+  EXPECT_EQ(ObservationsToJson(capture->observations).find(kPassword), std::string::npos);
+  ExpectSamePoses(direct, *capture);
+}
+
+INSTANTIATE_TEST_SUITE_P(Protocols, CaptureThroughEmulator,
+                         ::testing::Values(CameraEmulatorOptions::Protocol::kVapix,
+                                           CameraEmulatorOptions::Protocol::kOnvif),
+                         [](const auto& param_info) {
+                           return param_info.param == CameraEmulatorOptions::Protocol::kVapix ? "Vapix" : "Onvif";
+                         });
+
+}  // namespace
+}  // namespace plantshadow
