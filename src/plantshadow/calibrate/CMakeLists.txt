@@ -1,0 +1,5 @@
+# Calibration of a PTZ camera against reference tags: axes (backlash, repeatability,
+# Eq. 23, pan offset, tilt-axis offset) and zoom (focal length per zoom step).
+plantshadow_library(calibrate
+  DEPS plantshadow_core plantshadow_geometry plantshadow_plant plantshadow_vision plantshadow_camera
+  TEST_DEPS plantshadow_camera_sim)
