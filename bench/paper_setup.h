@@ -47,6 +47,7 @@
 #include "plantshadow/geometry/bearing.h"
 #include "plantshadow/geometry/donner_resection.h"
 #include "plantshadow/geometry/facility_uncertainty.h"
+#include "plantshadow/geometry/flat_marker_yaw.h"
 #include "plantshadow/geometry/helmert.h"
 #include "plantshadow/geometry/planar_pose.h"
 #include "plantshadow/geometry/plane_intersection.h"
@@ -278,41 +279,13 @@ inline std::vector<LandmarkObservation> AdjustedInputs(const PaperSetup& s, cons
   return out;
 }
 
-// Yaw of a face-up marker from its 4 corners without decomposing the
-// homography: each corner pixel is back-projected (BearingFromPixel at the
-// corrected pan/tilt), intersected with the plane z = h in the plant, and the
-// 2D rotation between the tag-frame corners and these plant points is the
-// least-squares (Procrustes) one: yaw = atan2(sum a x b, sum a . b) over the
-// centred point sets. Exact without noise at any tilt and image position, and
-// immune to the planar-pose ambiguity that makes the full decomposition of a
-// nearly fronto-parallel tag at long focal length unstable (its tilt, and with
-// it the yaw of R_PM's x axis, is poorly fixed by 0.2 px of corner noise).
-inline Result<double> FlatMarkerYaw(const std::vector<Eigen::Vector2d>& corners_px, const Intrinsics& k, const PanTilt& pt,
-                                    const Rigid3d& plant_from_camera, double height, double quad_edge) {
-  const auto in_tag = ApriltagCornersInTag(quad_edge);
-  const Eigen::Matrix3d r = plant_from_camera.RotationMatrix();
-  const Eigen::Vector3d c = plant_from_camera.translation;
-  std::array<Eigen::Vector2d, 4> in_plant;
-  for (size_t i = 0; i < 4; ++i) {
-    const Eigen::Vector3d w = r * BearingFromPixel(pt, k, corners_px[i]);
-    if (!(w.z() < -1e-9)) return MakeError(ErrorCode::kDegenerate, "flat marker yaw: a corner ray does not go down");
-    const double s = (height - c.z()) / w.z();
-    in_plant[i] = (c + s * w).head<2>();
-  }
-  Eigen::Vector2d ma = Eigen::Vector2d::Zero(), mb = Eigen::Vector2d::Zero();
-  for (size_t i = 0; i < 4; ++i) {
-    ma += in_tag[i];
-    mb += in_plant[i];
-  }
-  ma /= 4.0;
-  mb /= 4.0;
-  double cross = 0.0, dot = 0.0;
-  for (size_t i = 0; i < 4; ++i) {
-    const Eigen::Vector2d a = in_tag[i] - ma, b = in_plant[i] - mb;
-    cross += a.x() * b.y() - a.y() * b.x();
-    dot += a.dot(b);
-  }
-  return std::atan2(cross, dot);
+// The flat-marker yaw of geometry/flat_marker_yaw.h from corner pixels.
+inline Result<double> FlatMarkerYawFromPixels(const std::vector<Eigen::Vector2d>& corners_px, const Intrinsics& k,
+                                              const PanTilt& pt, const Rigid3d& plant_from_camera, double height,
+                                              double quad_edge) {
+  std::array<Eigen::Vector3d, 4> bearings;
+  for (size_t i = 0; i < 4; ++i) bearings[i] = BearingFromPixel(pt, k, corners_px[i]);
+  return FlatMarkerYaw(bearings, plant_from_camera, height, quad_edge);
 }
 
 // Marker yaw sigma from the corner noise: first-order propagation through the
@@ -327,8 +300,8 @@ inline double MarkerYawSigma(const MarkerObservation& mo, const ErrorModel& m, c
       auto px_minus = mo.corners_px;
       px_plus[c](axis) += h;
       px_minus[c](axis) -= h;
-      const auto yp = FlatMarkerYaw(px_plus, m.Camera(), mo.tag.corrected, plant_from_camera, mo.height, m.quad_edge);
-      const auto ym = FlatMarkerYaw(px_minus, m.Camera(), mo.tag.corrected, plant_from_camera, mo.height, m.quad_edge);
+      const auto yp = FlatMarkerYawFromPixels(px_plus, m.Camera(), mo.tag.corrected, plant_from_camera, mo.height, m.quad_edge);
+      const auto ym = FlatMarkerYawFromPixels(px_minus, m.Camera(), mo.tag.corrected, plant_from_camera, mo.height, m.quad_edge);
       if (!yp.ok() || !ym.ok()) return std::nan("");
       const double d = WrapAngle(*yp - *ym) / (2.0 * h);
       var += d * d * m.corner_sigma_px * m.corner_sigma_px;
@@ -338,7 +311,7 @@ inline double MarkerYawSigma(const MarkerObservation& mo, const ErrorModel& m, c
 }
 
 // Facilities from a camera pose (+ covariance) with the direct intersection
-// and the flat-marker yaw (FlatMarkerYaw); the prediction comes from facility_uncertainty.h.
+// and the flat-marker yaw (geometry/flat_marker_yaw.h); the prediction comes from facility_uncertainty.h.
 inline Result<CaptureResult> FacilitiesFromCamera(const PaperSetup& s, const Capture& cap, const ErrorModel& m,
                                                   const CaptureSimulator& sim, const CameraPoseWithCovariance& cam,
                                                   const std::vector<double>& yaw_sigmas) {
@@ -347,7 +320,7 @@ inline Result<CaptureResult> FacilitiesFromCamera(const PaperSetup& s, const Cap
   const double sigma = m.ReadingSigma();
   for (size_t k = 0; k < cap.markers.size(); ++k) {
     const MarkerObservation& mo = cap.markers[k];
-    const auto yaw = FlatMarkerYaw(mo.corners_px, m.Camera(), mo.tag.corrected, cam.plant_from_camera, mo.height, m.quad_edge);
+    const auto yaw = FlatMarkerYawFromPixels(mo.corners_px, m.Camera(), mo.tag.corrected, cam.plant_from_camera, mo.height, m.quad_edge);
     if (!yaw.ok()) return yaw.error();
     MarkerSighting sighting;
     sighting.bearing_in_camera = mo.tag.bearing;

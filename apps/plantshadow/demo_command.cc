@@ -24,7 +24,7 @@ RunFn SetupDemo(CLI::App& sub) {
     if (!yaml.ok()) return Fail(yaml.error().message);
     auto plant = LoadScenario(args->scenario);
     if (!plant.ok()) return Fail(plant.error().message);
-    return RunCaptureCommand(*plant, *yaml, args->out, args->flags);
+    return RunCaptureCommand(*plant, *yaml, {}, args->out, args->flags);
   };
 }
 

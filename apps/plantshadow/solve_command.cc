@@ -34,7 +34,7 @@ RunFn SetupSolve(CLI::App& sub) {
     if (!obs.ok()) return Fail(obs.error().message);
     auto result = SolveRecorded(*plant, *obs, *ParseSolveMethod(args->method));
     if (!result.ok()) return Fail(result.error().message + " (nothing in " + args->out + " was changed)");
-    const Status written = WriteCaptureOutputs(args->out, *yaml, *plant, *result);
+    const Status written = WriteCaptureOutputs(args->out, *yaml, *plant, *result, std::filesystem::path(args->plant).parent_path());
     if (!written.ok()) return Fail(written.error().message);
     std::cout << CaptureSummary(*plant, *result) << "\nwritten to " << args->out << "/\n";
     return 0;

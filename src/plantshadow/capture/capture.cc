@@ -5,6 +5,7 @@
 
 #include "plantshadow/core/atomic_file.h"
 #include "plantshadow/core/log.h"
+#include "plantshadow/export/exporter.h"
 #include "plantshadow/survey/plan_svg.h"
 #include "plantshadow/survey/report.h"
 
@@ -50,18 +51,18 @@ Result<CaptureResult> SolveRecorded(const Plant& plant, const Observations& obse
 }
 
 Status WriteCaptureOutputs(const std::filesystem::path& dir, const std::string& plant_yaml, const Plant& plant,
-                           const CaptureResult& capture) {
+                           const CaptureResult& capture, const std::filesystem::path& model_dir) {
   const Shadow& shadow = capture.solution.shadow;
-  const std::vector<std::pair<std::string, std::string>> files = {
-      {"plant.yaml", plant_yaml},
-      {"observations.json", ObservationsToJson(capture.observations)},
-      {"layout.json", ShadowToJson(shadow)},
-      {"facilities.csv", FacilitiesCsv(shadow)},
-      {"report.json", capture.report_json},
-      {"plan.svg", PlanSvg(plant, shadow)},
-  };
-  for (const auto& [name, text] : files) PS_RETURN_IF_ERROR(WriteFileAtomically(dir / name, text));
-  return Status::Ok();
+  ExportOptions exports;
+  exports.model_dir = model_dir;
+  auto files = RenderExports(plant, shadow, exports);
+  if (!files.ok()) return files.error().WithContext("exports");
+  files->Add("plant.yaml", plant_yaml);
+  files->Add("observations.json", ObservationsToJson(capture.observations));
+  files->Add("layout.json", ShadowToJson(shadow));
+  files->Add("report.json", capture.report_json);
+  files->Add("plan.svg", PlanSvg(plant, shadow));
+  return files->Commit(dir);
 }
 
 }  // namespace plantshadow

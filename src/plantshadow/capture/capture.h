@@ -6,9 +6,11 @@
 // onvif://) are opened through the same interface. The capture code below never
 // learns which.
 //
-// WriteCaptureOutputs writes, each file atomically (temp file + rename):
+// WriteCaptureOutputs writes the capture's files and every export format
+// (export/exporter.h) as one set (export/output_set.h: staged, then renamed):
 //   plant.yaml (the plant file used), observations.json, layout.json,
-//   facilities.csv, report.json, plan.svg
+//   report.json, plan.svg, facilities.csv, layout.aml + dae/, layout.glb,
+//   Nav2 map/costmap/keepout, stations.yaml + stations.lif.json
 // Everything is computed before the first file is written, so a capture that
 // fails (camera error, too few landmarks) leaves an earlier shadow untouched.
 #pragma once
@@ -51,8 +53,9 @@ Result<CaptureResult> RunCapture(const Plant& plant, PtzCamera& camera, AprilTag
 // Re-solves recorded observations (`plantshadow solve`).
 Result<CaptureResult> SolveRecorded(const Plant& plant, const Observations& observations, SolveMethod method);
 
+// `model_dir`: where the plant file's relative model files are (its folder).
 Status WriteCaptureOutputs(const std::filesystem::path& dir, const std::string& plant_yaml, const Plant& plant,
-                           const CaptureResult& capture);
+                           const CaptureResult& capture, const std::filesystem::path& model_dir);
 
 // Now in ISO 8601 UTC, e.g. 2026-12-12T12:00:00Z.
 std::string UtcTimestamp();

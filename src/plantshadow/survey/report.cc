@@ -1,7 +1,6 @@
 #include "plantshadow/survey/report.h"
 
 #include <cmath>
-#include <iomanip>
 #include <set>
 #include <sstream>
 
@@ -13,14 +12,6 @@ namespace plantshadow {
 namespace {
 
 using nlohmann::json;
-
-// CSV field: quoted when it holds a comma, a quote or a line break (RFC 4180).
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
 
 double SigmaXy(const FacilityResult& f) { return std::sqrt(f.covariance(0, 0) + f.covariance(1, 1)); }
 
@@ -150,25 +141,6 @@ std::string ReportJson(const Plant& plant, const Observations& obs, const Shadow
                   {"unknown", obs.unknown_tags}};
   j["messages"] = messages;
   return j.dump(2) + "\n";
-}
-
-std::string FacilitiesCsv(const Shadow& shadow) {
-  std::ostringstream out;
-  out << std::setprecision(10);
-  out << "id,name,kind,tag_id,found,x_m,y_m,z_m,yaw_deg,sigma_xy_mm,sigma_yaw_deg\n";
-  for (const auto& f : shadow.facilities) {
-    out << CsvField(f.id) << ',' << CsvField(f.name) << ',' << CsvField(f.kind) << ',' << f.tag_id << ','
-        << (f.found ? "true" : "false");
-    if (f.found) {
-      out << ',' << f.plant_from_facility.position.x() << ',' << f.plant_from_facility.position.y() << ','
-          << f.plant_from_facility.position.z() << ',' << RadToDeg(f.plant_from_facility.yaw) << ','
-          << SigmaXy(f) * 1e3 << ',' << RadToDeg(f.SigmaYaw());
-    } else {
-      out << ",,,,,,";
-    }
-    out << '\n';
-  }
-  return out.str();
 }
 
 }  // namespace plantshadow

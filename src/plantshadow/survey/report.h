@@ -43,7 +43,4 @@ std::optional<Accuracy> CompareWithTruth(const Shadow& shadow, const std::option
 std::string ReportJson(const Plant& plant, const Observations& observations, const Shadow& shadow,
                        const std::vector<std::string>& messages);
 
-// facilities.csv: id,name,kind,tag_id,found,x_m,y_m,z_m,yaw_deg,sigma_xy_mm,sigma_yaw_deg
-std::string FacilitiesCsv(const Shadow& shadow);
-
 }  // namespace plantshadow

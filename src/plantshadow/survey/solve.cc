@@ -9,6 +9,7 @@
 #include "plantshadow/geometry/donner_resection.h"
 #include "plantshadow/geometry/facility_pose.h"
 #include "plantshadow/geometry/facility_uncertainty.h"
+#include "plantshadow/geometry/flat_marker_yaw.h"
 #include "plantshadow/geometry/plane_intersection.h"
 #include "plantshadow/geometry/tag_yaw.h"
 #include "plantshadow/scan/view_geometry.h"
@@ -34,29 +35,6 @@ double HomographyYawSigma(const TagObservation& t, double pixel_sigma) {
   double edge = 0.0;
   for (int i = 0; i < 4; ++i) edge += (t.corners[(i + 1) % 4] - t.corners[i]).norm() / 4.0;
   return edge > 0 ? pixel_sigma * std::sqrt(2.0) / (2.0 * edge) : 0.0;
-}
-
-// Yaw of a face-up marker from its four corners: each corner's ray cut with the
-// plane z = h, then the angle of the tag's +x axis from the cut points —
-//   x_dir = (p1 - p0) + (p2 - p3),  y_dir = (p3 - p0) + (p2 - p1),
-//   yaw = atan2 of x_dir + Rz(-90 deg) y_dir   (corner order of vision/apriltag_detector.h).
-// It uses what is known (the marker lies flat at height h, the camera pose), so
-// it has none of the homography decomposition's tilt ambiguity, which for a
-// 60 mm quad at 8 m leaves the in-plane angle uncertain by degrees.
-Result<double> FlatMarkerYaw(const Rigid3d& plant_from_camera, const AxisCorrection& axes, const TagObservation& t,
-                             double height) {
-  std::array<Eigen::Vector2d, 4> p;
-  for (size_t i = 0; i < 4; ++i) {
-    const Eigen::Vector3d ray = plant_from_camera.rotation * TrueBearingOfPixel(axes, t.reported, t.intrinsics, t.corners[i]);
-    if (std::abs(ray.z()) < 1e-9) return MakeError(ErrorCode::kDegenerate, "corner ray parallel to the marker plane");
-    const double s = (height - plant_from_camera.translation.z()) / ray.z();
-    if (s <= 0) return MakeError(ErrorCode::kDegenerate, "marker plane behind the camera");
-    p[i] = (plant_from_camera.translation + s * ray).head<2>();
-  }
-  const Eigen::Vector2d x_dir = (p[1] - p[0]) + (p[2] - p[3]);
-  const Eigen::Vector2d y_dir = (p[3] - p[0]) + (p[2] - p[1]);
-  const Eigen::Vector2d sum = x_dir + Eigen::Vector2d(y_dir.y(), -y_dir.x());
-  return std::atan2(sum.y(), sum.x());
 }
 
 // Information-weighted mean of planar estimates (yaw unwrapped about the first).
@@ -240,7 +218,10 @@ Result<Solution> SolveShadow(const Plant& plant, const Observations& observation
       if (options.method == SolveMethod::kPaper) {
         ms.marker_yaw_in_plant = yaw->paper_yaw;
       } else {
-        auto flat = FlatMarkerYaw(camera.plant_from_camera, observations.axis_correction, t, height);
+        std::array<Eigen::Vector3d, 4> corner_bearings;
+        for (size_t c = 0; c < 4; ++c)
+          corner_bearings[c] = TrueBearingOfPixel(observations.axis_correction, t.reported, t.intrinsics, t.corners[c]);
+        auto flat = FlatMarkerYaw(corner_bearings, camera.plant_from_camera, height, quad);
         ms.marker_yaw_in_plant = flat.ok() ? *flat : YawOf(r_pm);
       }
       ms.sigma_marker_yaw = HomographyYawSigma(t, observations.pixel_sigma);
