@@ -1,7 +1,5 @@
 #include "plantshadow/server/shadow_server.h"
 
-#include <httplib.h>
-
 #include <chrono>
 #include <mutex>
 #include <set>
@@ -14,6 +12,9 @@
 #include "plantshadow/history/history_db.h"
 #include "plantshadow/plant/plant_file.h"
 #include "plantshadow/server/viewer_assets.h"
+
+// Last: <resolv.h> (pulled in by httplib.h) defines the macro _res, a parameter name in Eigen.
+#include <httplib.h>
 
 namespace plantshadow {
 

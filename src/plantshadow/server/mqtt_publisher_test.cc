@@ -1,0 +1,178 @@
+// Against a real mosquitto broker (Debian package `mosquitto`) started here on
+// 127.0.0.1 with a free port. A missing broker FAILS the test.
+#include "plantshadow/server/mqtt_publisher.h"
+
+#include <gtest/gtest.h>
+#include <mosquitto.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "plantshadow/server/server_test_util.h"
+
+namespace plantshadow {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(MqttUri, Parse) {
+  auto u = ParseMqttUri("mqtt://broker.plant:1884/plant/hall3");
+  ASSERT_TRUE(u.ok()) << u.error().ToString();
+  EXPECT_EQ(u->host, "broker.plant");
+  EXPECT_EQ(u->port, 1884);
+  EXPECT_EQ(u->topic, "plant/hall3");
+  auto d = ParseMqttUri("mqtt://127.0.0.1/t");
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(d->port, 1883);
+  for (const char* bad : {"http://h/t", "mqtt://h", "mqtt://h/", "mqtt://h:0/t", "mqtt://h/a/#", "mqtt://:1/t", "mqtt://u:p@h/t"})
+    EXPECT_FALSE(ParseMqttUri(bad).ok()) << bad;
+}
+
+class Broker {
+ public:
+  explicit Broker(const fs::path& dir) {
+    port_ = testing::FreePort();
+    const fs::path conf = dir / "mosquitto.conf";
+    std::ofstream(conf) << "listener " << port_ << " 127.0.0.1\nallow_anonymous true\npersistence false\n";
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::execl("/usr/sbin/mosquitto", "mosquitto", "-c", conf.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+  }
+  ~Broker() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGTERM);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  int port() const { return port_; }
+
+ private:
+  int port_ = 0;
+  pid_t pid_ = -1;
+};
+
+// A subscriber with libmosquitto that collects (topic, payload, retained).
+struct Subscriber {
+  struct Message {
+    std::string topic, payload;
+    bool retained;
+  };
+  mosquitto* mosq = nullptr;
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::vector<Message> messages;
+  bool subscribed = false;
+  std::string pattern;
+  Subscriber(int port, const std::string& topic_pattern) : pattern(topic_pattern) {
+    mosq = mosquitto_new(nullptr, true, this);
+    mosquitto_message_callback_set(mosq, [](mosquitto*, void* obj, const mosquitto_message* m) {
+      auto* self = static_cast<Subscriber*>(obj);
+      std::lock_guard<std::mutex> lock(self->mutex);
+      self->messages.push_back({m->topic, std::string(static_cast<const char*>(m->payload), static_cast<size_t>(m->payloadlen)), m->retain});
+      self->cv.notify_all();
+    });
+    mosquitto_subscribe_callback_set(mosq, [](mosquitto*, void* obj, int, int, const int*) {
+      auto* self = static_cast<Subscriber*>(obj);
+      std::lock_guard<std::mutex> lock(self->mutex);
+      self->subscribed = true;
+      self->cv.notify_all();
+    });
+    mosquitto_connect_callback_set(mosq, [](mosquitto* m, void* obj, int) {
+      mosquitto_subscribe(m, nullptr, static_cast<Subscriber*>(obj)->pattern.c_str(), 1);
+    });
+    EXPECT_EQ(mosquitto_connect(mosq, "127.0.0.1", port, 30), MOSQ_ERR_SUCCESS);
+    mosquitto_loop_start(mosq);
+  }
+  ~Subscriber() {
+    mosquitto_disconnect(mosq);
+    mosquitto_loop_stop(mosq, true);
+    mosquitto_destroy(mosq);
+  }
+  bool WaitFor(size_t n, double seconds) {
+    std::unique_lock<std::mutex> lock(mutex);
+    return cv.wait_for(lock, std::chrono::duration<double>(seconds), [&] { return messages.size() >= n; });
+  }
+  bool WaitSubscribed(double seconds) {
+    std::unique_lock<std::mutex> lock(mutex);
+    return cv.wait_for(lock, std::chrono::duration<double>(seconds), [&] { return subscribed; });
+  }
+};
+
+TEST(MqttPublisher, RetainedLayoutAndChangeEventsThroughARealBroker) {
+  ASSERT_TRUE(fs::exists("/usr/sbin/mosquitto")) << "the Debian package mosquitto is needed (scripts/install-deps.sh)";
+  mosquitto_lib_init();
+  const fs::path dir = fs::temp_directory_path() / ("ps_mqtt_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  Broker broker(dir);
+  // Wait for the broker to listen.
+  Result<std::unique_ptr<MqttPublisher>> publisher = MakeError(ErrorCode::kIo, "not tried");
+  const MqttUri uri = ParseMqttUri("mqtt://127.0.0.1:" + std::to_string(broker.port()) + "/plantshadow/test").value();
+  for (int i = 0; i < 100; ++i) {
+    publisher = MqttPublisher::Connect(uri, "plantshadow-test", 2.0);
+    if (publisher.ok()) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_TRUE(publisher.ok()) << publisher.error().ToString();
+
+  Subscriber early(broker.port(), "plantshadow/test/#");
+  ASSERT_TRUE(early.WaitSubscribed(5.0));
+
+  const Plant plant = LoadScenario("paper-line").value();
+  Shadow before = testing::ShadowOfTruth(plant, "t0");
+  Shadow after = before;
+  after.facilities[1].plant_from_facility.position.y() += 0.5;
+  ChangeReport report = DetectChanges(before, after).value();
+  report.before_capture = 4;
+  report.after_capture = 5;
+  const std::string layout = ShadowToJson(after);
+  ASSERT_TRUE((*publisher)->PublishLayout(layout).ok());
+  ASSERT_TRUE((*publisher)->PublishChanges(report).ok());
+
+  ASSERT_TRUE(early.WaitFor(2, 5.0));
+  {
+    std::lock_guard<std::mutex> lock(early.mutex);
+    EXPECT_EQ(early.messages[0].topic, "plantshadow/test/layout");
+    EXPECT_EQ(early.messages[0].payload, layout);
+    EXPECT_EQ(early.messages[1].topic, "plantshadow/test/changes");
+    const auto event = nlohmann::json::parse(early.messages[1].payload);
+    EXPECT_EQ(event["facility"], after.facilities[1].id);
+    EXPECT_EQ(event["change"], "moved");
+    EXPECT_EQ(event["capture"], 5);
+    EXPECT_NEAR(event["translation_mm"].get<double>(), 500.0, 1e-6);
+  }
+  // A subscriber that comes later gets the retained layout at once, and no old event.
+  Subscriber late(broker.port(), "plantshadow/test/#");
+  ASSERT_TRUE(late.WaitFor(1, 5.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  {
+    std::lock_guard<std::mutex> lock(late.mutex);
+    ASSERT_EQ(late.messages.size(), 1u);
+    EXPECT_EQ(late.messages[0].topic, "plantshadow/test/layout");
+    EXPECT_TRUE(late.messages[0].retained);
+    EXPECT_EQ(late.messages[0].payload, layout);
+  }
+  publisher = MakeError(ErrorCode::kIo, "closed");
+  fs::remove_all(dir);
+}
+
+TEST(MqttPublisher, NoBrokerIsAClearError) {
+  const MqttUri uri = ParseMqttUri("mqtt://127.0.0.1:" + std::to_string(testing::FreePort()) + "/t").value();
+  auto publisher = MqttPublisher::Connect(uri, "plantshadow-test", 1.0);
+  ASSERT_FALSE(publisher.ok());
+  EXPECT_NE(publisher.error().message.find("127.0.0.1"), std::string::npos) << publisher.error().message;
+}
+
+}  // namespace
+}  // namespace plantshadow
