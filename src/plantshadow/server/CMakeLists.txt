@@ -65,3 +65,16 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/emulator/CMakeLists.txt)
   add_subdirectory(emulator)
 endif()
+
+# The web viewer in a real browser (tests/browser/viewer_test.mjs: headless Chromium
+# via playwright-core, installed by the test with npm). Fails without chromium or npm.
+if(PLANTSHADOW_BUILD_TESTS AND TARGET plantshadow_server)
+  find_program(PLANTSHADOW_NODE node)
+  if(PLANTSHADOW_NODE)
+    add_test(NAME server_browser_viewer
+             COMMAND ${PLANTSHADOW_NODE} ${PROJECT_SOURCE_DIR}/tests/browser/viewer_test.mjs $<TARGET_FILE:plantshadow>)
+  else()
+    add_test(NAME server_browser_viewer COMMAND sh -c "echo 'FAIL: node is missing'; exit 1")
+  endif()
+  set_tests_properties(server_browser_viewer PROPERTIES LABELS browser TIMEOUT 300)
+endif()

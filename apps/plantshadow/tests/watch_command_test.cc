@@ -1,0 +1,192 @@
+// Runs `plantshadow watch`, `history` and `serve` as a user would: the real binary.
+// The kill -9 test (issue 8): a watch killed in the middle of a capture leaves the
+// history consistent, and the last good layout is what serve answers.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "plantshadow/history/history_db.h"
+#include "plantshadow/server/shadow_server.h"
+
+// Last: <resolv.h> (pulled in by httplib.h) defines the macro _res, a parameter name in Eigen.
+#include <httplib.h>
+
+namespace plantshadow {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+CliRun RunCli(const std::string& args, const fs::path& dir) {
+  const auto out = dir / "stdout.txt";
+  const auto err = dir / "stderr.txt";
+  const std::string cmd = std::string(PLANTSHADOW_CLI) + " " + args + " >" + out.string() + " 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream o(out), e(err);
+  std::stringstream so, se;
+  so << o.rdbuf();
+  se << e.rdbuf();
+  r.out = so.str();
+  r.err = se.str();
+  return r;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class WatchCommandTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("ps_watch_cli_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(WatchCommandTest, KillNineMidCaptureLeavesTheHistoryConsistentAndServed) {
+  const fs::path db = dir_ / "h.sqlite";
+  const fs::path out = dir_ / "out";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string log = (dir_ / "watch.log").string();
+    ::freopen(log.c_str(), "w", stdout);
+    ::freopen(log.c_str(), "a", stderr);
+    ::execl(PLANTSHADOW_CLI, "plantshadow", "watch", "--scenario", "paper-line", "--every", "1m", "--count", "1000",
+            "--full-every", "2", "--sim-move", "F2:0.5:0:0@1", "--db", db.c_str(), "--out", out.c_str(), "--quiet",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait until two captures are stored (the second one found the move), then kill
+  // at a random moment of a later capture.
+  std::int64_t stored = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(240);
+  while (stored < 2 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (!fs::exists(db)) continue;
+    auto h = HistoryDb::Open(db, HistoryDb::Mode::kReadOnly);
+    if (!h.ok()) continue;
+    auto id = h->LatestCaptureId();
+    if (id.ok() && id->has_value()) stored = **id;
+  }
+  ASSERT_GE(stored, 2) << Slurp(dir_ / "watch.log");
+  std::mt19937 rng(20261212u);
+  std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(200, 2500)(rng)));
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "watch ended before the kill: " << Slurp(dir_ / "watch.log");
+
+  // The database: consistent, every capture whole.
+  {
+    auto h = HistoryDb::Open(db, HistoryDb::Mode::kReadWrite);  // recovers the WAL
+    ASSERT_TRUE(h.ok()) << h.error().ToString();
+    EXPECT_TRUE(h->CheckIntegrity().ok());
+    auto list = h->ListCaptures();
+    ASSERT_TRUE(list.ok());
+    ASSERT_GE(list->size(), 2u);
+    for (const auto& r : *list) {
+      auto c = h->GetCapture(r.id);
+      ASSERT_TRUE(c.ok()) << c.error().ToString();
+      auto shadow = ShadowFromJson(c->layout_json, "capture " + std::to_string(r.id));
+      ASSERT_TRUE(shadow.ok()) << shadow.error().ToString();
+      EXPECT_EQ(shadow->facilities.size(), static_cast<size_t>(r.facilities_total));
+      EXPECT_FALSE(c->report_json.empty());
+    }
+    // The export folder is one whole set (the layout parses).
+    auto exported = ShadowFromJson(Slurp(out / "layout.json"), (out / "layout.json").string());
+    EXPECT_TRUE(exported.ok()) << exported.error().ToString();
+  }
+  // serve answers the newest stored layout.
+  auto h = HistoryDb::Open(db, HistoryDb::Mode::kReadOnly);
+  ASSERT_TRUE(h.ok());
+  const std::int64_t latest = **h->LatestCaptureId();
+  const std::string expected = h->GetCapture(latest)->layout_json;
+  ServeOptions options;
+  options.port = 0;
+  auto server = ShadowServer::Create(db, options);
+  ASSERT_TRUE(server.ok()) << server.error().ToString();
+  ASSERT_TRUE((*server)->Bind().ok());
+  std::thread t([&] { (void)(*server)->Listen(); });
+  httplib::Client client("127.0.0.1", (*server)->port());
+  auto res = client.Get("/api/layout");
+  (*server)->Stop();
+  t.join();
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+  EXPECT_EQ(res->body, expected);
+  EXPECT_EQ(res->get_header_value("X-Capture-Id"), std::to_string(latest));
+
+  // The CLI reads the same history: list, show, diff (capture 2 found the move).
+  auto list = RunCli("history list --db " + db.string(), dir_);
+  EXPECT_EQ(list.exit_code, 0) << list.err;
+  EXPECT_NE(list.out.find("capture(s) in"), std::string::npos) << list.out;
+  auto show = RunCli("history show 2 --db " + db.string(), dir_);
+  EXPECT_EQ(show.exit_code, 0) << show.err;
+  EXPECT_NE(show.out.find("layout.json"), std::string::npos) << show.out;
+  auto diff = RunCli("history diff 1 2 --db " + db.string() + " --out " + (dir_ / "changes.json").string(), dir_);
+  EXPECT_EQ(diff.exit_code, 0) << diff.err;
+  EXPECT_NE(diff.out.find("F2"), std::string::npos) << diff.out;
+  const auto changes = nlohmann::json::parse(Slurp(dir_ / "changes.json"));
+  EXPECT_EQ(changes["changed"], 1) << changes.dump(2);
+  auto bad = RunCli("history show 99999 --db " + db.string(), dir_);
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("no capture with id 99999"), std::string::npos) << bad.err;
+}
+
+TEST_F(WatchCommandTest, CorruptDatabaseIsRefusedAndLeftAlone) {
+  const fs::path db = dir_ / "corrupt.sqlite";
+  std::ofstream(db) << "garbage, not SQLite\n";
+  const std::string before = Slurp(db);
+  auto list = RunCli("history list --db " + db.string(), dir_);
+  EXPECT_EQ(list.exit_code, 1);
+  EXPECT_NE(list.err.find("not a plantshadow history database"), std::string::npos) << list.err;
+  auto watch = RunCli("watch --scenario paper-line --count 1 --quiet --db " + db.string(), dir_);
+  EXPECT_EQ(watch.exit_code, 1);
+  EXPECT_NE(watch.err.find("not a plantshadow history database"), std::string::npos) << watch.err;
+  auto serve = RunCli("serve --listen 127.0.0.1:0 --db " + db.string(), dir_);
+  EXPECT_EQ(serve.exit_code, 1);
+  EXPECT_EQ(Slurp(db), before);
+}
+
+TEST_F(WatchCommandTest, BadArgumentsAreErrors) {
+  auto every = RunCli("watch --scenario paper-line --every 10x --db " + (dir_ / "h.sqlite").string(), dir_);
+  EXPECT_EQ(every.exit_code, 1);
+  EXPECT_NE(every.err.find("--every"), std::string::npos) << every.err;
+  auto move = RunCli("watch --scenario paper-line --sim-move F99:1:0:0 --db " + (dir_ / "h.sqlite").string(), dir_);
+  EXPECT_EQ(move.exit_code, 1);
+  EXPECT_NE(move.err.find("F99"), std::string::npos) << move.err;
+  auto mqtt = RunCli("watch --scenario paper-line --mqtt http://x/t --db " + (dir_ / "h.sqlite").string(), dir_);
+  EXPECT_EQ(mqtt.exit_code, 1);
+  EXPECT_NE(mqtt.err.find("mqtt://"), std::string::npos) << mqtt.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+}  // namespace
+}  // namespace plantshadow
