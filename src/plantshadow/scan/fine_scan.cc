@@ -125,9 +125,9 @@ Result<FineScanResult> FastFineScan(ScanContext& ctx, const std::map<int, RoughH
 
   auto pos = ctx.camera.GetPosition();
   if (!pos.ok()) return pos.error().WithContext("fine scan");
-  std::vector<PanTilt> aims;
-  for (const auto& v : views) aims.push_back(v.aim);
-  const std::vector<int> order = PlanVisitOrder({pos->pan, pos->tilt}, aims, SlewOf(ctx.camera));
+  std::vector<CameraTarget> targets;
+  for (const auto& v : views) targets.push_back({v.aim, v.zoom});
+  const std::vector<int> order = PlanVisitOrder({{pos->pan, pos->tilt}, pos->zoom}, targets, SlewOf(ctx.camera));
 
   FineScanResult result;
   std::set<int> seen;

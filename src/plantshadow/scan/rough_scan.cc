@@ -53,6 +53,8 @@ double Clamp(double v, double lo, double hi) { return std::max(lo, std::min(hi, 
 
 Status RoughScanOptions::Check() const {
   if (!(min_quad_px >= 6.0)) return MakeError(ErrorCode::kInvalidArgument, "rough scan: min_quad_px must be >= 6");
+  if (!(min_foreshortening > 0.0 && min_foreshortening <= 1.0))
+    return MakeError(ErrorCode::kInvalidArgument, "rough scan: min_foreshortening must be in (0, 1]");
   if (!(overlap >= 0.0 && overlap < 0.9))
     return MakeError(ErrorCode::kInvalidArgument, "rough scan: overlap must be in [0, 0.9)");
   if (!(speed > 0.0 && speed <= 1.0)) return MakeError(ErrorCode::kInvalidArgument, "rough scan: speed must be in (0, 1]");
@@ -75,9 +77,14 @@ std::vector<RoughView> PlanRoughScan(const Plant& plant, const ZoomModel& zoom, 
   const double theta_top = g.camera.z() > g.highest_tag
                                ? std::min(kHalfPi, std::atan2(g.farthest_wall, g.camera.z() - g.highest_tag))
                                : kHalfPi;
+  // A face-up mark seen at polar angle theta is foreshortened by cos(theta)
+  // (a wall tag by sin(theta), which is larger where wall tags are seen); the
+  // factor is capped so far rings are not zoomed beyond use.
   auto focal_for = [&](double theta_far) {
     if (options.fixed_zoom > 0) return zoom.IntrinsicsAt(options.fixed_zoom).fx;
-    const double needed = options.min_quad_px * FarthestTagDistance(g, std::min(theta_far, kHalfPi)) / quad;
+    const double theta = std::min(theta_far, kHalfPi);
+    const double foreshortening = std::max(std::cos(theta), options.min_foreshortening);
+    const double needed = options.min_quad_px * FarthestTagDistance(g, theta) / (quad * foreshortening);
     return Clamp(needed, wide.fx, tele.fx);
   };
   auto zoom_for = [&](double f) {
@@ -152,7 +159,7 @@ Result<RoughScanResult> RunRoughScan(ScanContext& ctx, const RoughScanOptions& o
   PS_RETURN_IF_ERROR(options.Check());
   const double start = ctx.camera.clock().Now();
   const std::vector<RoughView> views = PlanRoughScan(ctx.plant, ctx.zoom, ctx.axes, options);
-  const std::set<int> expected = ctx.ExpectedTags();
+  const std::set<int> expected = options.only_tags.empty() ? ctx.ExpectedTags() : options.only_tags;
   RoughScanResult result;
   result.views_planned = static_cast<int>(views.size());
   for (const RoughView& view : views) {
@@ -171,6 +178,7 @@ Result<RoughScanResult> RunRoughScan(ScanContext& ctx, const RoughScanOptions& o
         result.unknown_tags.insert(det.id);
         continue;
       }
+      if (!expected.count(det.id)) continue;
       RoughHit hit = HitFromDetection(ctx, *frame, det);
       auto it = result.hits.find(det.id);
       if (it == result.hits.end()) new_tags.push_back(det.id);

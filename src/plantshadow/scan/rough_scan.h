@@ -4,8 +4,8 @@
 // (one view at tilt -90 deg) up toward the horizon, until the highest tag the
 // plant can have is covered. Each ring has its own zoom: the lowest at which
 // the farthest tag the ring can see (from the hall's size and the camera's
-// approximate position) still spans `min_quad_px` pixels, so near rings are
-// wide and far rings zoomed. Views of a ring are spaced by the field of view
+// approximate position), foreshortened as a face-up mark is at that angle,
+// still spans `min_quad_px` pixels, so near rings are wide and far rings zoomed. Views of a ring are spaced by the field of view
 // less `overlap`; rings alternate pan direction (a serpentine) to keep slews short.
 // The paper's rough scan (a fixed zoom, pan sweep by the field of view, tilt
 // rows) is the same plan with `fixed_zoom` set.
@@ -29,6 +29,7 @@ namespace plantshadow {
 
 struct RoughScanOptions {
   double min_quad_px = 18.0;  // smallest quad edge the detector reads reliably at a glance
+  double min_foreshortening = 0.6;   // lower bound of the cos(polar angle) a face-up mark is shrunk by
   double overlap = 0.2;       // fraction of a view's width shared with its neighbour
   double speed = 1.0;         // slew speed fraction
   double fixed_zoom = 0.0;    // > 0: one zoom for every ring (the paper's 2222)
@@ -37,6 +38,9 @@ struct RoughScanOptions {
   // The paper's rough scan centres each newly found tag and reads the angles
   // there (one move to its computed direction, then a confirming frame).
   bool centre_each_tag = false;
+  // Look only for these tags (empty: every tag of the plant); the scan stops
+  // when all of them are found.
+  std::set<int> only_tags;
   // Camera time spent per frame on image analysis before the next command (the
   // paper's computer); charged to a virtual clock only — on a wall clock the
   // real analysis time passes by itself.
@@ -55,6 +59,7 @@ struct RoughHit {
   PanTilt aim;                   // set this (reported scale) to centre the tag
   double distance_estimate = 0;  // metres, from the quad's size
   double offset_px = 0;          // the sighting's distance from the image centre
+  bool predicted = false;        // aimed from a prediction (guided_search.h), no sighting
 };
 
 struct RoughScanResult {

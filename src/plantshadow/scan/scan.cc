@@ -50,21 +50,56 @@ Result<Observations> RunScan(ScanContext& ctx, const ScanOptions& options) {
   obs.angular_sigma = options.angular_sigma;
   obs.pixel_sigma = options.pixel_sigma;
 
-  auto rough = RunRoughScan(ctx, options.rough);
-  if (!rough.ok()) return rough.error();
-  obs.rough_scan_seconds = rough->seconds;
-  for (const auto& [id, hit] : rough->hits) obs.tags.push_back(hit.sighting);
+  std::set<int> unknown;
+  std::set<int> seen;
+  auto add_fine = [&](const FineScanResult& fine) {
+    obs.fine_scan_seconds += fine.seconds;
+    for (const auto& t : fine.observations) {
+      obs.tags.push_back(t);
+      seen.insert(t.tag_id);
+    }
+    unknown.insert(fine.unknown_tags.begin(), fine.unknown_tags.end());
+  };
+  auto add_rough = [&](const std::map<int, RoughHit>& hits, double seconds) {
+    obs.rough_scan_seconds += seconds;
+    for (const auto& [id, hit] : hits)
+      if (!hit.predicted) obs.tags.push_back(hit.sighting);
+  };
+  auto fine_scan = [&](const std::map<int, RoughHit>& hits) {
+    return options.strategy == ScanStrategy::kPaper ? PaperFineScan(ctx, hits, options.paper)
+                                                    : FastFineScan(ctx, hits, options.fast);
+  };
 
-  Result<FineScanResult> fine = options.strategy == ScanStrategy::kPaper
-                                    ? PaperFineScan(ctx, rough->hits, options.paper)
-                                    : FastFineScan(ctx, rough->hits, options.fast);
-  if (!fine.ok()) return fine.error();
-  obs.fine_scan_seconds = fine->seconds;
-  for (const auto& t : fine->observations) obs.tags.push_back(t);
-  std::set<int> unknown = rough->unknown_tags;
-  unknown.insert(fine->unknown_tags.begin(), fine->unknown_tags.end());
+  if (options.strategy == ScanStrategy::kFast && options.guided) {
+    auto guided = GuidedSearch(ctx, options.guided_search);
+    if (!guided.ok()) return guided.error();
+    add_rough(guided->hits, guided->seconds);
+    unknown.insert(guided->unknown_tags.begin(), guided->unknown_tags.end());
+    if (!guided->hits.empty()) {
+      auto fine = fine_scan(guided->hits);
+      if (!fine.ok()) return fine.error();
+      add_fine(*fine);
+    }
+  }
+  std::set<int> missing;
+  for (int id : ctx.ExpectedTags())
+    if (!seen.count(id)) missing.insert(id);
+  if (!missing.empty()) {
+    RoughScanOptions rough = options.rough;
+    rough.only_tags = missing;
+    auto found = RunRoughScan(ctx, rough);
+    if (!found.ok()) return found.error();
+    add_rough(found->hits, found->seconds);
+    unknown.insert(found->unknown_tags.begin(), found->unknown_tags.end());
+    if (!found->hits.empty()) {
+      auto fine = fine_scan(found->hits);
+      if (!fine.ok()) return fine.error();
+      add_fine(*fine);
+    }
+  }
+  for (int id : ctx.ExpectedTags())
+    if (!seen.count(id)) obs.missing_tags.push_back(id);
   obs.unknown_tags.assign(unknown.begin(), unknown.end());
-  obs.missing_tags.assign(fine->missing_tags.begin(), fine->missing_tags.end());
   return obs;
 }
 

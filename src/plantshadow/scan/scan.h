@@ -1,6 +1,9 @@
 // RunScan: a whole scan — rough, then fine — with one of two strategies.
 //
-//   fast  (default): the rough scan with a zoom per ring, then FastFineScan.
+//   fast  (default): the guided search (guided_search.h: landmarks first, the
+//          camera pose, then every expected mark's predicted direction), the fine
+//          scan of all of them, then — only for tags still missing — the rough
+//          scan with a zoom per ring and a fine scan of what it found.
 //   paper: Hermann et al. 2023, section 4.3 — the rough scan at zoom 2222 with
 //          a pan sweep by the field of view and tilt rows, centring each tag it
 //          finds, then PaperFineScan (step by 0.01 deg at 1 % speed until centred).
@@ -17,6 +20,7 @@
 
 #include "plantshadow/core/error.h"
 #include "plantshadow/scan/fine_scan.h"
+#include "plantshadow/scan/guided_search.h"
 #include "plantshadow/scan/observations.h"
 #include "plantshadow/scan/rough_scan.h"
 #include "plantshadow/scan/scan_context.h"
@@ -29,6 +33,8 @@ Result<ScanStrategy> ParseScanStrategy(const std::string& name);
 
 struct ScanOptions {
   ScanStrategy strategy = ScanStrategy::kFast;
+  bool guided = true;  // fast strategy only
+  GuidedSearchOptions guided_search;
   RoughScanOptions rough;
   FastFineScanOptions fast;
   PaperFineScanOptions paper;

@@ -22,13 +22,17 @@ double SlewModel::SlewTime(const PanTilt& a, const PanTilt& b) const {
   return std::max(AxisTime(dpan, speed_rad_s, acceleration_rad_s2), AxisTime(dtilt, speed_rad_s, acceleration_rad_s2));
 }
 
-std::vector<int> PlanVisitOrder(const PanTilt& start, const std::vector<PanTilt>& directions, const SlewModel& slew,
-                                int max_passes) {
+double SlewModel::SlewTime(const CameraTarget& a, const CameraTarget& b) const {
+  return std::max(SlewTime(a.aim, b.aim), zoom_seconds_per_step * std::abs(b.zoom - a.zoom));
+}
+
+std::vector<int> PlanVisitOrder(const CameraTarget& start, const std::vector<CameraTarget>& directions,
+                                const SlewModel& slew, int max_passes) {
   const int n = static_cast<int>(directions.size());
   std::vector<int> order;
   order.reserve(directions.size());
   std::vector<bool> used(directions.size(), false);
-  PanTilt here = start;
+  CameraTarget here = start;
   for (int step = 0; step < n; ++step) {
     int best = -1;
     double best_time = std::numeric_limits<double>::infinity();
@@ -46,7 +50,7 @@ std::vector<int> PlanVisitOrder(const PanTilt& start, const std::vector<PanTilt>
   }
   // 2-opt on the open path start -> order[0] -> ... -> order[n-1]: reversing the
   // segment [i, j] replaces edges (i-1, i) and (j, j+1) by (i-1, j) and (i, j+1).
-  auto at = [&](int k) -> const PanTilt& { return k < 0 ? start : directions[order[k]]; };
+  auto at = [&](int k) -> const CameraTarget& { return k < 0 ? start : directions[order[k]]; };
   for (int pass = 0; pass < max_passes; ++pass) {
     bool improved = false;
     for (int i = 0; i < n - 1; ++i) {
@@ -64,10 +68,10 @@ std::vector<int> PlanVisitOrder(const PanTilt& start, const std::vector<PanTilt>
   return order;
 }
 
-double TourTime(const PanTilt& start, const std::vector<PanTilt>& directions, const std::vector<int>& order,
+double TourTime(const CameraTarget& start, const std::vector<CameraTarget>& directions, const std::vector<int>& order,
                 const SlewModel& slew) {
   double total = 0.0;
-  PanTilt here = start;
+  CameraTarget here = start;
   for (int i : order) {
     total += slew.SlewTime(here, directions[i]);
     here = directions[i];

@@ -1,0 +1,203 @@
+// Scan benchmark: whole captures on the virtual camera, checked against the
+// truth, for issue 4's floors.
+//
+//   paper-line, `--seeds` seeds (default 20): strategy fast + method adjusted,
+//     and (`--paper-seeds`, default 5) strategy paper + method paper, each seed
+//     drawing a new truth: landmark survey error σ = 5 mm per axis and marker
+//     mounting error σ = 2 mm / 0.2° (the geometry accuracy benchmark's model),
+//     besides the camera's own seeded mechanics and image noise. Reported: the
+//     median over seeds of the per-capture max XY and max |yaw| errors, timing.
+//   large-hall, one seed: fast and paper, camera time (`--no-large-paper` skips
+//     the paper run, which renders thousands of frames).
+// Floors checked (exit 1 when missed): fast+adjusted median max XY <= 15 mm and
+// max |yaw| <= 0.5 deg; paper timing within ±25 % of the paper's (rough 180 s,
+// fine 8.14 s per marker); large-hall fast total <= 180 s and paper >= 1800 s.
+// Every capture must find every tag, else the run fails before any figure.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <random>
+
+#include <nlohmann/json.hpp>
+
+#include "plantshadow/capture/capture.h"
+#include "plantshadow/core/units.h"
+#include "plantshadow/plant/scenarios.h"
+#include "plantshadow/survey/report.h"
+
+namespace plantshadow {
+namespace {
+
+struct Run {
+  double max_xy_mm = 0;
+  double max_yaw_deg = 0;
+  double rms_xy_mm = 0;
+  double rough_s = 0;
+  double fine_s = 0;
+  double total_s = 0;
+  double per_marker_s = 0;
+  double wall_s = 0;
+  int missing = 0;
+};
+
+// The truth the virtual camera renders: survey and mounting errors drawn per seed.
+Plant PerturbedTruth(const Plant& nominal, unsigned seed) {
+  Plant truth = nominal;
+  std::mt19937 rng(seed * 7919u + 17u);
+  std::normal_distribution<double> survey(0.0, 0.005), mount(0.0, 0.002), mount_yaw(0.0, DegToRad(0.2));
+  for (const Landmark& l : truth.landmarks)
+    truth.simulation->landmark_true_position[l.id] =
+        l.position + Eigen::Vector3d(survey(rng), survey(rng), survey(rng));
+  for (Facility& f : truth.facilities) {
+    f.facility_from_marker.position += Eigen::Vector3d(mount(rng), mount(rng), 0.0);
+    f.facility_from_marker.yaw += mount_yaw(rng);
+  }
+  truth.simulation->seed = seed;
+  return truth;
+}
+
+Result<Run> Capture(const Plant& nominal, const Plant& truth, AprilTagDetector& detector, ScanStrategy strategy,
+                    SolveMethod method) {
+  const auto wall = std::chrono::steady_clock::now();
+  auto camera = OpenCamera(truth, "", truth.simulation->seed);
+  if (!camera.ok()) return camera.error();
+  CaptureOptions options;
+  options.strategy = strategy;
+  options.method = method;
+  auto capture = RunCapture(nominal, **camera, detector, options);
+  if (!capture.ok()) return capture.error();
+  auto acc = CompareWithTruth(capture->solution.shadow, truth.simulation);
+  if (!acc) return MakeError(ErrorCode::kInternal, "no facility to compare");
+  Run r;
+  r.max_xy_mm = acc->max_xy_error * 1e3;
+  r.max_yaw_deg = RadToDeg(acc->max_abs_yaw_error);
+  r.rms_xy_mm = acc->rms_xy_error * 1e3;
+  const Observations& o = capture->observations;
+  r.rough_s = o.rough_scan_seconds;
+  r.fine_s = o.fine_scan_seconds;
+  r.total_s = o.TotalSeconds();
+  const size_t markers = nominal.landmarks.size() + nominal.facilities.size();
+  r.per_marker_s = o.fine_scan_seconds / static_cast<double>(markers);
+  r.missing = static_cast<int>(o.missing_tags.size());
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
+  return r;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+nlohmann::json Summarise(const std::string& name, const std::vector<Run>& runs) {
+  if (runs.empty()) return {{"case", name}, {"seeds", 0}};
+  std::vector<double> xy, yaw, rms, rough, per, total, wall;
+  for (const Run& r : runs) {
+    xy.push_back(r.max_xy_mm);
+    yaw.push_back(r.max_yaw_deg);
+    rms.push_back(r.rms_xy_mm);
+    rough.push_back(r.rough_s);
+    per.push_back(r.per_marker_s);
+    total.push_back(r.total_s);
+    wall.push_back(r.wall_s);
+  }
+  std::printf("%-28s seeds %2zu  max XY %6.1f mm  max |yaw| %5.2f deg  RMS XY %5.1f mm  rough %6.1f s  fine %5.2f s/marker  total %7.1f s  (wall %5.1f s)\n",
+              name.c_str(), runs.size(), Median(xy), Median(yaw), Median(rms), Median(rough), Median(per),
+              Median(total), Median(wall));
+  return {{"case", name},
+          {"seeds", runs.size()},
+          {"max_xy_error_mm_median", Median(xy)},
+          {"max_abs_yaw_error_deg_median", Median(yaw)},
+          {"rms_xy_error_mm_median", Median(rms)},
+          {"rough_scan_s_median", Median(rough)},
+          {"fine_scan_per_marker_s_median", Median(per)},
+          {"total_s_median", Median(total)},
+          {"wall_s_median", Median(wall)}};
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{"scan benchmark: whole captures on the virtual camera against the truth"};
+  std::string json_path;
+  int seeds = 20;
+  int paper_seeds = 5;
+  bool large_paper = true;
+  bool large = true;
+  app.add_option("--json", json_path, "Write the figures as JSON");
+  app.add_option("--seeds", seeds, "paper-line seeds for fast + adjusted");
+  app.add_option("--paper-seeds", paper_seeds, "paper-line seeds for paper + paper");
+  app.add_flag("!--no-large-paper", large_paper, "Skip the paper strategy on large-hall");
+  app.add_flag("!--no-large", large, "Skip large-hall");
+  CLI11_PARSE(app, argc, argv);
+
+  auto detector = AprilTagDetector::Create({});
+  if (!detector.ok()) return std::cerr << detector.error().ToString() << "\n", 1;
+  auto line = LoadScenario("paper-line");
+  if (!line.ok()) return std::cerr << line.error().ToString() << "\n", 1;
+
+  nlohmann::json out = nlohmann::json::array();
+  bool ok = true;
+  auto run_cases = [&](const Plant& nominal, int n, ScanStrategy s, SolveMethod m, const std::string& name,
+                       std::vector<Run>* runs) {
+    for (int seed = 1; seed <= n; ++seed) {
+      auto r = Capture(nominal, PerturbedTruth(nominal, static_cast<unsigned>(seed)), *detector, s, m);
+      if (!r.ok()) {
+        std::cerr << name << " seed " << seed << ": " << r.error().ToString() << "\n";
+        ok = false;
+        return;
+      }
+      if (r->missing > 0) {
+        std::cerr << name << " seed " << seed << ": " << r->missing << " tags not found\n";
+        ok = false;
+      }
+      runs->push_back(*r);
+    }
+  };
+  std::vector<Run> fast, paper;
+  run_cases(*line, seeds, ScanStrategy::kFast, SolveMethod::kAdjusted, "paper-line fast+adjusted", &fast);
+  run_cases(*line, paper_seeds, ScanStrategy::kPaper, SolveMethod::kPaper, "paper-line paper+paper", &paper);
+  const nlohmann::json jf = Summarise("paper-line fast+adjusted", fast);
+  const nlohmann::json jp = Summarise("paper-line paper+paper", paper);
+  out.push_back(jf);
+  out.push_back(jp);
+  auto floor = [&](bool pass, const std::string& what) {
+    std::printf("  %s %s\n", pass ? "ok    " : "MISSED", what.c_str());
+    ok = ok && pass;
+  };
+  floor(jf["max_xy_error_mm_median"].get<double>() <= 15.0, "fast+adjusted median max XY <= 15 mm");
+  floor(jf["max_abs_yaw_error_deg_median"].get<double>() <= 0.5, "fast+adjusted median max |yaw| <= 0.5 deg");
+  if (!paper.empty()) {
+    const double rough = jp["rough_scan_s_median"].get<double>();
+    const double per = jp["fine_scan_per_marker_s_median"].get<double>();
+    floor(rough >= 0.75 * 180.0 && rough <= 1.25 * 180.0, "paper strategy rough scan within 180 s +-25 %");
+    floor(per >= 0.75 * 8.14 && per <= 1.25 * 8.14, "paper strategy fine scan within 8.14 s/marker +-25 %");
+  }
+
+  if (large) {
+    auto hall = LoadScenario("large-hall");
+    if (!hall.ok()) return std::cerr << hall.error().ToString() << "\n", 1;
+    std::vector<Run> lf, lp;
+    run_cases(*hall, 1, ScanStrategy::kFast, SolveMethod::kAdjusted, "large-hall fast+adjusted", &lf);
+    if (!lf.empty()) {
+      out.push_back(Summarise("large-hall fast+adjusted", lf));
+      floor(lf[0].total_s <= 180.0, "large-hall fast total <= 180 s camera time");
+    }
+    if (large_paper) {
+      run_cases(*hall, 1, ScanStrategy::kPaper, SolveMethod::kPaper, "large-hall paper+paper", &lp);
+      if (!lp.empty()) {
+        out.push_back(Summarise("large-hall paper+paper", lp));
+        floor(lp[0].total_s >= 1800.0, "large-hall paper total >= 1800 s camera time");
+      }
+    }
+  }
+  if (!json_path.empty()) std::ofstream(json_path) << out.dump(2) << "\n";
+  return ok ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace plantshadow
+
+int main(int argc, char** argv) { return plantshadow::Main(argc, argv); }
