@@ -82,6 +82,7 @@ Status VapixCamera::MoveAbsolute(const PtzPosition& target, double speed) {
 Status VapixCamera::WaitUntilIdle(double timeout_s) {
   const double start = clock_.Now();
   std::optional<PtzPosition> previous;
+  double previous_time = 0;  // when the previous reading's reply arrived
   int unchanged = 0;
   std::string last = "no reading";
   for (;;) {
@@ -106,7 +107,8 @@ Status VapixCamera::WaitUntilIdle(double timeout_s) {
           LogWarning("camera " + name_ + ": stopped at " + last + " short of the target");
         }
         rest_position_ = p;
-        rest_time_ = now + options_.settle_delay_s;
+        // At rest since the first of the agreeing readings (the camera has not moved since).
+        rest_time_ = (at_target ? previous_time : now) + options_.settle_delay_s;
         if (options_.settle_delay_s > 0) clock_.SleepFor(options_.settle_delay_s);
         return Status::Ok();
       }
@@ -114,6 +116,7 @@ Status VapixCamera::WaitUntilIdle(double timeout_s) {
       unchanged = 0;
     }
     previous = p;
+    previous_time = now;
     if (now - start > timeout_s) {
       return MakeError(ErrorCode::kTimeout, "camera " + name_ + ": waiting for the camera to stop: still moving after " +
                                                 std::to_string(timeout_s) + " s; last reply: " + last);

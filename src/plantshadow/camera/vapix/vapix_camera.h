@@ -7,7 +7,8 @@
 //   rest when two consecutive readings agree within 1e-6 and the reading matches
 //   the target (pan/tilt within position_tolerance_deg, pan wrapped, zoom within 1
 //   step), or when the reading has not changed for stall_polls polls (a target the
-//   camera clamped; logged). Rest time t_rest = the time of that reading +
+//   camera clamped; logged). Rest time t_rest = the arrival of the first of the two
+//   agreeing readings at the target (of the last reading for a stall) +
 //   settle_delay_s (vibration, exposure pipeline). kTimeout after timeout_s.
 // - GrabFrame(): the newest MJPEG part that ARRIVED at or after t_rest (arrival
 //   later than exposure start, so the rule is conservative only with

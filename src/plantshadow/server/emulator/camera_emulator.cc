@@ -3,12 +3,14 @@
 #include <httplib.h>
 #include <pugixml.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <ctime>
+#include <limits>
 #include <mutex>
 #include <numbers>
 #include <thread>
@@ -99,6 +101,7 @@ class CameraEmulator::Impl {
   PtzPosition from_, to_;
   double move_start_ = 0, move_end_ = 0;
   std::string jpeg_current_, jpeg_pending_;
+  long frame_generation_ = 0;  // +1 whenever jpeg_current_ changes
   bool onvif_spherical_ = false;
   PtzLimits limits_;
 
@@ -117,6 +120,7 @@ class CameraEmulator::Impl {
     if (now >= move_end_ && !jpeg_pending_.empty()) {
       jpeg_current_ = std::move(jpeg_pending_);
       jpeg_pending_.clear();
+      ++frame_generation_;
     }
   }
   PtzPosition CurrentPosition(double now) const {
@@ -152,6 +156,36 @@ class CameraEmulator::Impl {
     std::lock_guard<std::mutex> lock(mutex_);
     Advance(wall_.Now());
     return jpeg_current_;
+  }
+  std::pair<std::string, long> JpegAndGeneration() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Advance(wall_.Now());
+    return {jpeg_current_, frame_generation_};
+  }
+  // The current frame's generation and the wall seconds until a move's new frame
+  // becomes current (+inf if none is pending).
+  std::pair<long, double> FrameState() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const double now = wall_.Now();
+    Advance(now);
+    return {frame_generation_, jpeg_pending_.empty() ? std::numeric_limits<double>::infinity() : move_end_ - now};
+  }
+  // The first position reading that shows a move's end makes the stream send the
+  // frame again at once: a driver accepts only frames that arrive after it has seen
+  // the camera at rest, and the frame pushed at the move's end may have come before.
+  void PushFrameAfterRestReading() {
+    if (!options_.push_frame_at_rest || Moving(wall_.Now())) return;
+    const long moves = moves_.load();
+    if (rest_push_move_.exchange(moves) == moves) return;
+    ++push_requests_;
+    WakeStreams();
+  }
+  std::atomic<long> rest_push_move_{0}, push_requests_{0};
+  // Lets waiting stream connections see a new move (taking the lock orders the
+  // notification after any waiter's check).
+  void WakeStreams() {
+    { std::lock_guard<std::mutex> lock(stream_mutex_); }
+    stream_cv_.notify_all();
   }
   Status Move(const PtzPosition& target, double speed);
   Status GrabInitialFrame();
@@ -237,6 +271,7 @@ void CameraEmulator::Impl::HandlePtzCgi(const httplib::Request& req, httplib::Re
     const std::string q = req.get_param_value("query");
     if (q == "position") {
       const PtzPosition p = Position();
+      PushFrameAfterRestReading();
       res.set_content("pan=" + Fmt("%.4f", p.pan / kDeg) + "\ntilt=" + Fmt("%.4f", p.tilt / kDeg) +
                           "\nzoom=" + Fmt("%.0f", p.zoom) + "\niris=5000\nfocus=5000\nautofocus=on\n",
                       "text/plain");
@@ -281,6 +316,7 @@ void CameraEmulator::Impl::HandlePtzCgi(const httplib::Request& req, httplib::Re
     return;
   }
   const Status moved = Move(target, speed_steps / 100.0);
+  WakeStreams();
   if (!moved.ok()) {
     res.set_content("Error: " + moved.error().message + "\n", "text/plain");
     return;
@@ -294,14 +330,28 @@ void CameraEmulator::Impl::HandleSnapshot(const httplib::Request&, httplib::Resp
 
 void CameraEmulator::Impl::HandleStream(const httplib::Request&, httplib::Response& res) {
   auto frames = std::make_shared<int>(0);
+  auto sent_generation = std::make_shared<long>(-1);
+  auto seen_pushes = std::make_shared<long>(push_requests_.load());
   const double period = 1.0 / options_.stream_fps;
   res.set_chunked_content_provider(
       std::string("multipart/x-mixed-replace; boundary=") + kBoundary,
-      [this, frames, period](std::size_t, httplib::DataSink& sink) {
+      [this, frames, sent_generation, seen_pushes, period](std::size_t, httplib::DataSink& sink) {
         {
           std::unique_lock<std::mutex> lock(stream_mutex_);
           if (*frames > 0) {
-            stream_cv_.wait_for(lock, std::chrono::duration<double>(period), [this] { return stopping_; });
+            // One frame period; with push_frame_at_rest, at once when a move's new frame is current.
+            const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(period);
+            while (!stopping_) {
+              const auto now = std::chrono::steady_clock::now();
+              if (now >= deadline) break;
+              std::chrono::duration<double> wait = deadline - now;
+              if (options_.push_frame_at_rest) {
+                const auto [generation, due_s] = FrameState();
+                if (generation != *sent_generation || push_requests_.load() != *seen_pushes) break;
+                if (due_s < wait.count()) wait = std::chrono::duration<double>(std::max(0.0, due_s));
+              }
+              stream_cv_.wait_for(lock, wait);
+            }
           }
           if (stopping_) return false;
         }
@@ -309,7 +359,9 @@ void CameraEmulator::Impl::HandleStream(const httplib::Request&, httplib::Respon
           ++stream_drops_;
           return false;  // drops the connection without the closing chunk
         }
-        const std::string jpeg = Jpeg();
+        *seen_pushes = push_requests_.load();
+        const auto [jpeg, generation] = JpegAndGeneration();
+        *sent_generation = generation;
         const std::string head = std::string("--") + kBoundary + "\r\nContent-Type: image/jpeg\r\nContent-Length: " +
                                  std::to_string(jpeg.size()) + "\r\n\r\n";
         if (!sink.write(head.data(), head.size()) || !sink.write(jpeg.data(), jpeg.size()) ||
@@ -551,6 +603,7 @@ std::string CameraEmulator::Impl::SoapAction(const std::string& action, pugi::xm
     if (!(speed > 0)) speed = 1.0;
     if (speed > 1) speed = 1.0;
     const Status moved = Move(target, speed);
+    WakeStreams();
     if (!moved.ok()) {
       res.status = 400;
       return Fault("env:Sender", "ter:InvalidArgVal", moved.error().message);
@@ -564,6 +617,7 @@ std::string CameraEmulator::Impl::SoapAction(const std::string& action, pugi::xm
   if (action == "GetStatus") {
     const PtzPosition p = Position();
     const bool moving = Moving(wall_.Now());
+    PushFrameAfterRestReading();
     bool spherical = false;
     {
       std::lock_guard<std::mutex> lock(mutex_);

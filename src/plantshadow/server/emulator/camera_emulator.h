@@ -29,6 +29,8 @@
 //   (the default; x, y in [-1, 1] over the camera's limits) and
 //   SphericalPositionSpaceDegrees; zoom PositionGenericSpace [0, 1].
 //   GetStatus reports in the space of the last AbsoluteMove.
+// - Stream timing: stream_fps, and with push_frame_at_rest a move's new frame is
+//   pushed the moment the move's playback ends.
 // - Faults: latency_ms before every reply; drop_stream_after N closes each stream
 //   connection after N frames; fail_every N answers every Nth request (stream
 //   excluded) with HTTP 500.
@@ -56,6 +58,11 @@ struct CameraEmulatorOptions {
   std::string user;           // empty: no authentication
   std::string password;
   double stream_fps = 25;
+  // The MJPEG stream sends a move's new frame as soon as the move has played back
+  // instead of at the next 1/stream_fps tick (a real camera's first frame after
+  // rest comes within one frame period; this takes that wait out of the drivers'
+  // per-move time). Between moves the stream keeps stream_fps.
+  bool push_frame_at_rest = true;
   int jpeg_quality = 95;
   Status Check() const;
 };
