@@ -25,12 +25,12 @@ namespace fs = std::filesystem;
 
 int main(int argc, char** argv) {
   CLI::App app{"serve benchmark: concurrent readers of the current layout"};
-  int readers = 100, requests = 20000, threads = 32;
+  int readers = 100, requests = 20000, threads = 128;
   double max_seconds = 60.0;
   std::string json_path;
   app.add_option("--readers", readers, "Concurrent clients (default 100)");
   app.add_option("--requests", requests, "Requests in all (default 20000)");
-  app.add_option("--threads", threads, "Server worker threads (default 32)");
+  app.add_option("--threads", threads, "Server worker threads (default 128, as serve)");
   app.add_option("--max-seconds", max_seconds, "Stop after this long (default 60)");
   app.add_option("--json", json_path, "Write the figures as JSON");
   CLI11_PARSE(app, argc, argv);

@@ -42,7 +42,7 @@ Result<std::string> LoadToken(const std::string& path) {
 RunFn SetupServe(CLI::App& sub) {
   struct Args {
     std::string db, listen = "127.0.0.1:8080", token_file, exports, plant, out;
-    int threads = 32;
+    int threads = 128;
   };
   auto args = std::make_shared<Args>();
   sub.add_option("--db", args->db, "History database (written by watch)")->required();
@@ -51,7 +51,7 @@ RunFn SetupServe(CLI::App& sub) {
   sub.add_option("--exports", args->exports, "Export folder to serve (default: the newest capture's)");
   sub.add_option("--plant", args->plant, "Plant file for triggered captures (virtual camera)");
   sub.add_option("--out", args->out, "Export folder a triggered capture writes (default: none)");
-  sub.add_option("--threads", args->threads, "Worker threads (default 32)");
+  sub.add_option("--threads", args->threads, "Worker threads (default 128; each keep-alive client holds one)");
   return [args] {
     ServeOptions options;
     if (const Status s = ParseListen(args->listen, &options); !s.ok()) return Fail(s.error().message);
@@ -81,11 +81,11 @@ RunFn SetupServe(CLI::App& sub) {
         if (!detector.ok()) return detector.error();
         auto cameras = SimCameraFactory(*plant, plant->simulation ? plant->simulation->seed : 1u, {});
         if (!cameras.ok()) return cameras.error();
-        WatchOptions options;
-        options.count = 1;
-        options.out_dir = out;
-        options.model_dir = model_dir;
-        auto loop = WatchLoop::Create(*plant, yaml, *history, *detector, *cameras, options);
+        WatchOptions watch;
+        watch.count = 1;
+        watch.out_dir = out;
+        watch.model_dir = model_dir;
+        auto loop = WatchLoop::Create(*plant, yaml, *history, *detector, *cameras, watch);
         if (!loop.ok()) return loop.error();
         auto pass = (*loop)->RunPass();
         if (!pass.ok()) return pass.error();

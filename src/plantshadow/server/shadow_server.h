@@ -40,7 +40,7 @@ struct ServeOptions {
   int port = 8080;                        // 0: any free port (see ShadowServer::port())
   std::optional<std::string> token;       // enables POST /api/capture
   std::filesystem::path export_dir;       // empty: the newest capture's export folder
-  int threads = 32;                       // worker threads
+  int threads = 128;  // worker threads; a keep-alive client holds one, so more than the readers expected
   Status Check() const;
 };
 
