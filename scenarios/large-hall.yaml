@@ -25,7 +25,7 @@ camera:
   approximate_position: {x: 30, y: 20, z: 9.2}
 markers:
   family: tagStandard52h13
-  size: 0.15
+  size: 0.25
   edge: outer
 landmarks:
   - {id: LW1, tag_id: 0, x: 0, y: 8, z: 3, survey_sigma: 0.003, facing: wall, normal_yaw_deg: 0}
@@ -43,1729 +43,1729 @@ facilities:
     name: Work table 1
     kind: table
     tag_id: 101
-    marker: {x: 0.217, y: 0.191, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.144, y: 0.127, z: 0.9, yaw_deg: 0}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 2.4, y: 2.4, yaw_deg: 0}
   - id: F002
     name: Conveyor segment 2
     kind: conveyor
     tag_id: 102
-    marker: {x: -0.51, y: -0.152, z: 0.85, yaw_deg: 0}
+    marker: {x: -0.34, y: -0.101, z: 0.85, yaw_deg: 0}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 5, y: 2.4, yaw_deg: 180}
   - id: F003
     name: Shelf 3
     kind: shelf
     tag_id: 103
-    marker: {x: -0.514, y: 0.146, z: 2, yaw_deg: 90}
+    marker: {x: -0.343, y: 0.097, z: 2, yaw_deg: 90}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 7.6, y: 2.4, yaw_deg: 0}
   - id: F004
     name: Machine 4
     kind: machine
     tag_id: 104
-    marker: {x: 0.219, y: -0.157, z: 1.8, yaw_deg: 90}
+    marker: {x: 0.146, y: -0.105, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 10.2, y: 2.4, yaw_deg: -158.3921}
   - id: F005
     name: Trolley 5
     kind: trolley
     tag_id: 105
-    marker: {x: -0.083, y: -0.03, z: 1, yaw_deg: 90}
+    marker: {x: -0.055, y: -0.02, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 12.8, y: 2.4, yaw_deg: -45.5278}
   - id: F006
     name: Inspection table 6
     kind: quality-check
     tag_id: 106
-    marker: {x: 0, y: 0.159, z: 1.1, yaw_deg: 90}
+    marker: {x: 0, y: 0.106, z: 1.1, yaw_deg: 90}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 15.4, y: 2.4, yaw_deg: 90}
   - id: F007
     name: Packing table 7
     kind: packing
     tag_id: 107
-    marker: {x: -0.376, y: 0.03, z: 0.9, yaw_deg: 0}
+    marker: {x: -0.251, y: 0.02, z: 0.9, yaw_deg: 0}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 18, y: 2.4, yaw_deg: 0}
   - id: F008
     name: Work table 8
     kind: table
     tag_id: 108
-    marker: {x: -0.293, y: 0.205, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.195, y: 0.137, z: 0.9, yaw_deg: 90}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 20.6, y: 2.4, yaw_deg: 90}
   - id: F009
     name: Conveyor segment 9
     kind: conveyor
     tag_id: 109
-    marker: {x: 0.081, y: 0.061, z: 0.85, yaw_deg: 90}
+    marker: {x: 0.054, y: 0.041, z: 0.85, yaw_deg: 90}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 23.2, y: 2.4, yaw_deg: 180}
   - id: F010
     name: Shelf 10
     kind: shelf
     tag_id: 110
-    marker: {x: 0.348, y: -0.126, z: 2, yaw_deg: 0}
+    marker: {x: 0.232, y: -0.084, z: 2, yaw_deg: 0}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 25.8, y: 2.4, yaw_deg: -90}
   - id: F011
     name: Machine 11
     kind: machine
     tag_id: 111
-    marker: {x: -0.232, y: 0.228, z: 1.8, yaw_deg: 90}
+    marker: {x: -0.155, y: 0.152, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 28.4, y: 2.4, yaw_deg: 90}
   - id: F012
     name: Trolley 12
     kind: trolley
     tag_id: 112
-    marker: {x: 0.06, y: 0.055, z: 1, yaw_deg: 0}
+    marker: {x: 0.04, y: 0.036, z: 1, yaw_deg: 0}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 31, y: 2.4, yaw_deg: 0}
   - id: F013
     name: Inspection table 13
     kind: quality-check
     tag_id: 113
-    marker: {x: 0.082, y: -0.027, z: 1.1, yaw_deg: 90}
+    marker: {x: 0.054, y: -0.018, z: 1.1, yaw_deg: 90}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 33.6, y: 2.4, yaw_deg: -57.1127}
   - id: F014
     name: Packing table 14
     kind: packing
     tag_id: 114
-    marker: {x: 0.331, y: -0.048, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.221, y: -0.032, z: 0.9, yaw_deg: 0}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 36.2, y: 2.4, yaw_deg: 180}
   - id: F015
     name: Work table 15
     kind: table
     tag_id: 115
-    marker: {x: -0.312, y: 0.043, z: 0.9, yaw_deg: 0}
+    marker: {x: -0.208, y: 0.029, z: 0.9, yaw_deg: 0}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 38.8, y: 2.4, yaw_deg: 90}
   - id: F016
     name: Conveyor segment 16
     kind: conveyor
     tag_id: 116
-    marker: {x: 0.259, y: -0.023, z: 0.85, yaw_deg: 90}
+    marker: {x: 0.172, y: -0.015, z: 0.85, yaw_deg: 90}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 41.4, y: 2.4, yaw_deg: 180}
   - id: F017
     name: Shelf 17
     kind: shelf
     tag_id: 117
-    marker: {x: -0.086, y: 0.089, z: 2, yaw_deg: 0}
+    marker: {x: -0.057, y: 0.06, z: 2, yaw_deg: 0}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 44, y: 2.4, yaw_deg: 90}
   - id: F018
     name: Machine 18
     kind: machine
     tag_id: 118
-    marker: {x: 0.267, y: -0.359, z: 1.8, yaw_deg: 0}
+    marker: {x: 0.178, y: -0.239, z: 1.8, yaw_deg: 0}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 46.6, y: 2.4, yaw_deg: 180}
   - id: F019
     name: Trolley 19
     kind: trolley
     tag_id: 119
-    marker: {x: -0.125, y: 0.146, z: 1, yaw_deg: 90}
+    marker: {x: -0.083, y: 0.097, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 49.2, y: 2.4, yaw_deg: -43.8903}
   - id: F020
     name: Inspection table 20
     kind: quality-check
     tag_id: 120
-    marker: {x: 0.209, y: 0.111, z: 1.1, yaw_deg: 90}
+    marker: {x: 0.139, y: 0.074, z: 1.1, yaw_deg: 90}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 51.8, y: 2.4, yaw_deg: 180}
   - id: F021
     name: Packing table 21
     kind: packing
     tag_id: 121
-    marker: {x: 0.507, y: -0.211, z: 0.9, yaw_deg: 90}
+    marker: {x: 0.338, y: -0.141, z: 0.9, yaw_deg: 90}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 54.4, y: 2.4, yaw_deg: 9.4883}
   - id: F022
     name: Work table 22
     kind: table
     tag_id: 122
-    marker: {x: 0.061, y: 0.106, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.04, y: 0.071, z: 0.9, yaw_deg: 0}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 57, y: 2.4, yaw_deg: 180}
   - id: F023
     name: Conveyor segment 23
     kind: conveyor
     tag_id: 123
-    marker: {x: -0.547, y: 0.09, z: 0.85, yaw_deg: 90}
+    marker: {x: -0.364, y: 0.06, z: 0.85, yaw_deg: 90}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 2.4, y: 5.6, yaw_deg: -90}
   - id: F024
     name: Shelf 24
     kind: shelf
     tag_id: 124
-    marker: {x: -0.525, y: 0.012, z: 2, yaw_deg: 0}
+    marker: {x: -0.35, y: 0.008, z: 2, yaw_deg: 0}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 5, y: 5.6, yaw_deg: 90}
   - id: F025
     name: Machine 25
     kind: machine
     tag_id: 125
-    marker: {x: 0.364, y: 0.142, z: 1.8, yaw_deg: 90}
+    marker: {x: 0.242, y: 0.095, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 7.6, y: 5.6, yaw_deg: 180}
   - id: F026
     name: Trolley 26
     kind: trolley
     tag_id: 126
-    marker: {x: 0.136, y: 0.013, z: 1, yaw_deg: 90}
+    marker: {x: 0.091, y: 0.009, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 10.2, y: 5.6, yaw_deg: 0}
   - id: F027
     name: Inspection table 27
     kind: quality-check
     tag_id: 127
-    marker: {x: -0.349, y: 0.006, z: 1.1, yaw_deg: 90}
+    marker: {x: -0.233, y: 0.004, z: 1.1, yaw_deg: 90}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 12.8, y: 5.6, yaw_deg: 180}
   - id: F028
     name: Packing table 28
     kind: packing
     tag_id: 128
-    marker: {x: 0.345, y: 0.132, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.23, y: 0.088, z: 0.9, yaw_deg: 0}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 15.4, y: 5.6, yaw_deg: 180}
   - id: F029
     name: Work table 29
     kind: table
     tag_id: 129
-    marker: {x: -0.1, y: 0.183, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.067, y: 0.122, z: 0.9, yaw_deg: 90}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 18, y: 5.6, yaw_deg: 2.5792}
   - id: F030
     name: Conveyor segment 30
     kind: conveyor
     tag_id: 130
-    marker: {x: -0.227, y: 0.075, z: 0.85, yaw_deg: 90}
+    marker: {x: -0.151, y: 0.05, z: 0.85, yaw_deg: 90}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 20.6, y: 5.6, yaw_deg: -90}
   - id: F031
     name: Shelf 31
     kind: shelf
     tag_id: 131
-    marker: {x: -0.293, y: -0.177, z: 2, yaw_deg: 0}
+    marker: {x: -0.196, y: -0.118, z: 2, yaw_deg: 0}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 23.2, y: 5.6, yaw_deg: 90}
   - id: F032
     name: Machine 32
     kind: machine
     tag_id: 132
-    marker: {x: 0.208, y: 0.277, z: 1.8, yaw_deg: 0}
+    marker: {x: 0.139, y: 0.185, z: 1.8, yaw_deg: 0}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 25.8, y: 5.6, yaw_deg: -90}
   - id: F033
     name: Trolley 33
     kind: trolley
     tag_id: 133
-    marker: {x: -0.196, y: 0.015, z: 1, yaw_deg: 90}
+    marker: {x: -0.131, y: 0.01, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 28.4, y: 5.6, yaw_deg: 0}
   - id: F034
     name: Inspection table 34
     kind: quality-check
     tag_id: 134
-    marker: {x: 0.122, y: 0.124, z: 1.1, yaw_deg: 0}
+    marker: {x: 0.081, y: 0.083, z: 1.1, yaw_deg: 0}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 31, y: 5.6, yaw_deg: 180}
   - id: F035
     name: Packing table 35
     kind: packing
     tag_id: 135
-    marker: {x: 0.218, y: -0.223, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.146, y: -0.148, z: 0.9, yaw_deg: 0}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 33.6, y: 5.6, yaw_deg: 90}
   - id: F036
     name: Work table 36
     kind: table
     tag_id: 136
-    marker: {x: -0.199, y: -0.043, z: 0.9, yaw_deg: 0}
+    marker: {x: -0.133, y: -0.029, z: 0.9, yaw_deg: 0}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 36.2, y: 5.6, yaw_deg: 0}
   - id: F037
     name: Conveyor segment 37
     kind: conveyor
     tag_id: 137
-    marker: {x: 0.29, y: -0.157, z: 0.85, yaw_deg: 0}
+    marker: {x: 0.194, y: -0.105, z: 0.85, yaw_deg: 0}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 38.8, y: 5.6, yaw_deg: -90}
   - id: F038
     name: Shelf 38
     kind: shelf
     tag_id: 138
-    marker: {x: -0.365, y: -0.082, z: 2, yaw_deg: 90}
+    marker: {x: -0.244, y: -0.055, z: 2, yaw_deg: 90}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 41.4, y: 5.6, yaw_deg: 90}
   - id: F039
     name: Machine 39
     kind: machine
     tag_id: 139
-    marker: {x: -0.272, y: -0.151, z: 1.8, yaw_deg: 0}
+    marker: {x: -0.181, y: -0.101, z: 1.8, yaw_deg: 0}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 44, y: 5.6, yaw_deg: 90}
   - id: F040
     name: Trolley 40
     kind: trolley
     tag_id: 140
-    marker: {x: 0.031, y: -0.11, z: 1, yaw_deg: 0}
+    marker: {x: 0.021, y: -0.073, z: 1, yaw_deg: 0}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 46.6, y: 5.6, yaw_deg: -81.1329}
   - id: F041
     name: Inspection table 41
     kind: quality-check
     tag_id: 141
-    marker: {x: -0.009, y: 0.122, z: 1.1, yaw_deg: 0}
+    marker: {x: -0.006, y: 0.081, z: 1.1, yaw_deg: 0}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 49.2, y: 5.6, yaw_deg: 88.5631}
   - id: F042
     name: Packing table 42
     kind: packing
     tag_id: 142
-    marker: {x: 0.5, y: 0.254, z: 0.9, yaw_deg: 90}
+    marker: {x: 0.333, y: 0.169, z: 0.9, yaw_deg: 90}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 51.8, y: 5.6, yaw_deg: -140.4799}
   - id: F043
     name: Work table 43
     kind: table
     tag_id: 143
-    marker: {x: -0.015, y: 0.119, z: 0.9, yaw_deg: 0}
+    marker: {x: -0.01, y: 0.079, z: 0.9, yaw_deg: 0}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 54.4, y: 5.6, yaw_deg: 90}
   - id: F044
     name: Conveyor segment 44
     kind: conveyor
     tag_id: 144
-    marker: {x: 0.232, y: 0.107, z: 0.85, yaw_deg: 90}
+    marker: {x: 0.154, y: 0.071, z: 0.85, yaw_deg: 90}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 57, y: 5.6, yaw_deg: 0}
   - id: F045
     name: Shelf 45
     kind: shelf
     tag_id: 145
-    marker: {x: 0.154, y: 0.068, z: 2, yaw_deg: 0}
+    marker: {x: 0.103, y: 0.045, z: 2, yaw_deg: 0}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 2.4, y: 8.8, yaw_deg: -103.8887}
   - id: F046
     name: Machine 46
     kind: machine
     tag_id: 146
-    marker: {x: 0.425, y: 0.061, z: 1.8, yaw_deg: 90}
+    marker: {x: 0.284, y: 0.041, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 5, y: 8.8, yaw_deg: 180}
   - id: F047
     name: Trolley 47
     kind: trolley
     tag_id: 147
-    marker: {x: 0.174, y: -0.028, z: 1, yaw_deg: 0}
+    marker: {x: 0.116, y: -0.019, z: 1, yaw_deg: 0}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 7.6, y: 8.8, yaw_deg: 0}
   - id: F048
     name: Inspection table 48
     kind: quality-check
     tag_id: 148
-    marker: {x: 0.019, y: -0.012, z: 1.1, yaw_deg: 0}
+    marker: {x: 0.013, y: -0.008, z: 1.1, yaw_deg: 0}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 10.2, y: 8.8, yaw_deg: 90}
   - id: F049
     name: Packing table 49
     kind: packing
     tag_id: 149
-    marker: {x: -0.129, y: 0.061, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.086, y: 0.041, z: 0.9, yaw_deg: 90}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 12.8, y: 8.8, yaw_deg: 90}
   - id: F050
     name: Work table 50
     kind: table
     tag_id: 150
-    marker: {x: 0.043, y: -0.056, z: 0.9, yaw_deg: 90}
+    marker: {x: 0.029, y: -0.037, z: 0.9, yaw_deg: 90}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 15.4, y: 8.8, yaw_deg: 90}
   - id: F051
     name: Conveyor segment 51
     kind: conveyor
     tag_id: 151
-    marker: {x: 0.258, y: 0.125, z: 0.85, yaw_deg: 0}
+    marker: {x: 0.172, y: 0.083, z: 0.85, yaw_deg: 0}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 18, y: 8.8, yaw_deg: -90}
   - id: F052
     name: Shelf 52
     kind: shelf
     tag_id: 152
-    marker: {x: 0.297, y: 0.165, z: 2, yaw_deg: 0}
+    marker: {x: 0.198, y: 0.11, z: 2, yaw_deg: 0}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 20.6, y: 8.8, yaw_deg: -90}
   - id: F053
     name: Machine 53
     kind: machine
     tag_id: 153
-    marker: {x: 0.299, y: -0.083, z: 1.8, yaw_deg: 0}
+    marker: {x: 0.199, y: -0.055, z: 1.8, yaw_deg: 0}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 23.2, y: 8.8, yaw_deg: 90}
   - id: F054
     name: Trolley 54
     kind: trolley
     tag_id: 154
-    marker: {x: -0.114, y: -0.023, z: 1, yaw_deg: 90}
+    marker: {x: -0.076, y: -0.016, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 25.8, y: 8.8, yaw_deg: 0}
   - id: F055
     name: Inspection table 55
     kind: quality-check
     tag_id: 155
-    marker: {x: -0.133, y: -0.188, z: 1.1, yaw_deg: 90}
+    marker: {x: -0.089, y: -0.125, z: 1.1, yaw_deg: 90}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 28.4, y: 8.8, yaw_deg: 90}
   - id: F056
     name: Packing table 56
     kind: packing
     tag_id: 156
-    marker: {x: 0.315, y: -0.113, z: 0.9, yaw_deg: 90}
+    marker: {x: 0.21, y: -0.075, z: 0.9, yaw_deg: 90}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 31, y: 8.8, yaw_deg: 180}
   - id: F057
     name: Work table 57
     kind: table
     tag_id: 157
-    marker: {x: -0.359, y: -0.17, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.239, y: -0.113, z: 0.9, yaw_deg: 90}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 33.6, y: 8.8, yaw_deg: 0}
   - id: F058
     name: Conveyor segment 58
     kind: conveyor
     tag_id: 158
-    marker: {x: -0.446, y: 0.096, z: 0.85, yaw_deg: 90}
+    marker: {x: -0.297, y: 0.064, z: 0.85, yaw_deg: 90}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 36.2, y: 8.8, yaw_deg: -31.8298}
   - id: F059
     name: Shelf 59
     kind: shelf
     tag_id: 159
-    marker: {x: -0.176, y: -0.019, z: 2, yaw_deg: 0}
+    marker: {x: -0.118, y: -0.012, z: 2, yaw_deg: 0}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 38.8, y: 8.8, yaw_deg: 90}
   - id: F060
     name: Machine 60
     kind: machine
     tag_id: 160
-    marker: {x: -0.003, y: 0.169, z: 1.8, yaw_deg: 90}
+    marker: {x: -0.002, y: 0.113, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 41.4, y: 8.8, yaw_deg: -61.0936}
   - id: F061
     name: Trolley 61
     kind: trolley
     tag_id: 161
-    marker: {x: -0.095, y: -0.063, z: 1, yaw_deg: 90}
+    marker: {x: -0.063, y: -0.042, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 44, y: 8.8, yaw_deg: 180}
   - id: F062
     name: Inspection table 62
     kind: quality-check
     tag_id: 162
-    marker: {x: -0.043, y: -0.193, z: 1.1, yaw_deg: 0}
+    marker: {x: -0.029, y: -0.129, z: 1.1, yaw_deg: 0}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 46.6, y: 8.8, yaw_deg: 180}
   - id: F063
     name: Packing table 63
     kind: packing
     tag_id: 163
-    marker: {x: -0.133, y: -0.207, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.088, y: -0.138, z: 0.9, yaw_deg: 90}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 49.2, y: 8.8, yaw_deg: -24.7057}
   - id: F064
     name: Work table 64
     kind: table
     tag_id: 164
-    marker: {x: 0.243, y: -0.111, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.162, y: -0.074, z: 0.9, yaw_deg: 0}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 51.8, y: 8.8, yaw_deg: -140.6077}
   - id: F065
     name: Conveyor segment 65
     kind: conveyor
     tag_id: 165
-    marker: {x: -0.321, y: -0.144, z: 0.85, yaw_deg: 0}
+    marker: {x: -0.214, y: -0.096, z: 0.85, yaw_deg: 0}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 54.4, y: 8.8, yaw_deg: -90}
   - id: F066
     name: Shelf 66
     kind: shelf
     tag_id: 166
-    marker: {x: 0.321, y: -0.057, z: 2, yaw_deg: 90}
+    marker: {x: 0.214, y: -0.038, z: 2, yaw_deg: 90}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 57, y: 8.8, yaw_deg: 90}
   - id: F067
     name: Machine 67
     kind: machine
     tag_id: 167
-    marker: {x: 0.162, y: 0.21, z: 1.8, yaw_deg: 90}
+    marker: {x: 0.108, y: 0.14, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 2.4, y: 12, yaw_deg: -68.5041}
   - id: F068
     name: Trolley 68
     kind: trolley
     tag_id: 168
-    marker: {x: -0.237, y: 0.088, z: 1, yaw_deg: 90}
+    marker: {x: -0.158, y: 0.059, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 5, y: 12, yaw_deg: -36.191}
   - id: F069
     name: Inspection table 69
     kind: quality-check
     tag_id: 169
-    marker: {x: 0.18, y: 0.051, z: 1.1, yaw_deg: 90}
+    marker: {x: 0.12, y: 0.034, z: 1.1, yaw_deg: 90}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 7.6, y: 12, yaw_deg: 180}
   - id: F070
     name: Packing table 70
     kind: packing
     tag_id: 170
-    marker: {x: 0.29, y: 0.089, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.193, y: 0.06, z: 0.9, yaw_deg: 0}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 12.8, y: 12, yaw_deg: 0}
   - id: F071
     name: Work table 71
     kind: table
     tag_id: 171
-    marker: {x: -0.073, y: 0.061, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.049, y: 0.041, z: 0.9, yaw_deg: 90}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 15.4, y: 12, yaw_deg: 0}
   - id: F072
     name: Conveyor segment 72
     kind: conveyor
     tag_id: 172
-    marker: {x: 0.478, y: -0.161, z: 0.85, yaw_deg: 0}
+    marker: {x: 0.319, y: -0.108, z: 0.85, yaw_deg: 0}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 18, y: 12, yaw_deg: 0}
   - id: F073
     name: Shelf 73
     kind: shelf
     tag_id: 173
-    marker: {x: 0.493, y: -0.162, z: 2, yaw_deg: 0}
+    marker: {x: 0.329, y: -0.108, z: 2, yaw_deg: 0}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 23.2, y: 12, yaw_deg: 90}
   - id: F074
     name: Machine 74
     kind: machine
     tag_id: 174
-    marker: {x: -0.34, y: 0.14, z: 1.8, yaw_deg: 90}
+    marker: {x: -0.227, y: 0.093, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 25.8, y: 12, yaw_deg: 108.2696}
   - id: F075
     name: Trolley 75
     kind: trolley
     tag_id: 175
-    marker: {x: 0.205, y: -0.085, z: 1, yaw_deg: 0}
+    marker: {x: 0.136, y: -0.056, z: 1, yaw_deg: 0}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 33.6, y: 12, yaw_deg: -15.8196}
   - id: F076
     name: Inspection table 76
     kind: quality-check
     tag_id: 176
-    marker: {x: 0.154, y: -0.201, z: 1.1, yaw_deg: 90}
+    marker: {x: 0.103, y: -0.134, z: 1.1, yaw_deg: 90}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 36.2, y: 12, yaw_deg: -64.44}
   - id: F077
     name: Packing table 77
     kind: packing
     tag_id: 177
-    marker: {x: 0.183, y: 0.215, z: 0.9, yaw_deg: 90}
+    marker: {x: 0.122, y: 0.143, z: 0.9, yaw_deg: 90}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 44, y: 12, yaw_deg: -167.4581}
   - id: F078
     name: Work table 78
     kind: table
     tag_id: 178
-    marker: {x: 0.411, y: -0.165, z: 0.9, yaw_deg: 90}
+    marker: {x: 0.274, y: -0.11, z: 0.9, yaw_deg: 90}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 46.6, y: 12, yaw_deg: -90}
   - id: F079
     name: Conveyor segment 79
     kind: conveyor
     tag_id: 179
-    marker: {x: -0.22, y: -0.054, z: 0.85, yaw_deg: 90}
+    marker: {x: -0.147, y: -0.036, z: 0.85, yaw_deg: 90}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 54.4, y: 12, yaw_deg: -73.5478}
   - id: F080
     name: Shelf 80
     kind: shelf
     tag_id: 180
-    marker: {x: 0.053, y: 0.007, z: 2, yaw_deg: 90}
+    marker: {x: 0.035, y: 0.005, z: 2, yaw_deg: 90}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 57, y: 12, yaw_deg: 180}
   - id: F081
     name: Machine 81
     kind: machine
     tag_id: 181
-    marker: {x: 0.174, y: -0.174, z: 1.8, yaw_deg: 0}
+    marker: {x: 0.116, y: -0.116, z: 1.8, yaw_deg: 0}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 2.4, y: 15.2, yaw_deg: 0}
   - id: F082
     name: Trolley 82
     kind: trolley
     tag_id: 182
-    marker: {x: -0.032, y: 0.033, z: 1, yaw_deg: 0}
+    marker: {x: -0.021, y: 0.022, z: 1, yaw_deg: 0}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 5, y: 15.2, yaw_deg: 0}
   - id: F083
     name: Inspection table 83
     kind: quality-check
     tag_id: 183
-    marker: {x: -0.161, y: 0.118, z: 1.1, yaw_deg: 0}
+    marker: {x: -0.108, y: 0.079, z: 1.1, yaw_deg: 0}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 7.6, y: 15.2, yaw_deg: 180}
   - id: F084
     name: Packing table 84
     kind: packing
     tag_id: 184
-    marker: {x: -0.523, y: 0.187, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.349, y: 0.125, z: 0.9, yaw_deg: 90}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 10.2, y: 15.2, yaw_deg: 90}
   - id: F085
     name: Work table 85
     kind: table
     tag_id: 185
-    marker: {x: -0.4, y: 0.036, z: 0.9, yaw_deg: 0}
+    marker: {x: -0.267, y: 0.024, z: 0.9, yaw_deg: 0}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 12.8, y: 15.2, yaw_deg: 180}
   - id: F086
     name: Conveyor segment 86
     kind: conveyor
     tag_id: 186
-    marker: {x: 0.008, y: -0.143, z: 0.85, yaw_deg: 90}
+    marker: {x: 0.005, y: -0.095, z: 0.85, yaw_deg: 90}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 15.4, y: 15.2, yaw_deg: 0}
   - id: F087
     name: Shelf 87
     kind: shelf
     tag_id: 187
-    marker: {x: 0.007, y: -0.03, z: 2, yaw_deg: 90}
+    marker: {x: 0.004, y: -0.02, z: 2, yaw_deg: 90}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 18, y: 15.2, yaw_deg: -90}
   - id: F088
     name: Machine 88
     kind: machine
     tag_id: 188
-    marker: {x: 0.026, y: 0.274, z: 1.8, yaw_deg: 0}
+    marker: {x: 0.017, y: 0.182, z: 1.8, yaw_deg: 0}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 20.6, y: 15.2, yaw_deg: 0}
   - id: F089
     name: Trolley 89
     kind: trolley
     tag_id: 189
-    marker: {x: -0.146, y: 0.005, z: 1, yaw_deg: 0}
+    marker: {x: -0.097, y: 0.003, z: 1, yaw_deg: 0}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 23.2, y: 15.2, yaw_deg: 0}
   - id: F090
     name: Inspection table 90
     kind: quality-check
     tag_id: 190
-    marker: {x: 0.006, y: 0.022, z: 1.1, yaw_deg: 0}
+    marker: {x: 0.004, y: 0.015, z: 1.1, yaw_deg: 0}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 25.8, y: 15.2, yaw_deg: -90}
   - id: F091
     name: Packing table 91
     kind: packing
     tag_id: 191
-    marker: {x: 0.134, y: 0.034, z: 0.9, yaw_deg: 90}
+    marker: {x: 0.09, y: 0.023, z: 0.9, yaw_deg: 90}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 28.4, y: 15.2, yaw_deg: 180}
   - id: F092
     name: Work table 92
     kind: table
     tag_id: 192
-    marker: {x: -0.1, y: -0.049, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.066, y: -0.033, z: 0.9, yaw_deg: 90}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 31, y: 15.2, yaw_deg: 0}
   - id: F093
     name: Conveyor segment 93
     kind: conveyor
     tag_id: 193
-    marker: {x: 0.19, y: 0.109, z: 0.85, yaw_deg: 0}
+    marker: {x: 0.127, y: 0.072, z: 0.85, yaw_deg: 0}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 33.6, y: 15.2, yaw_deg: 180}
   - id: F094
     name: Shelf 94
     kind: shelf
     tag_id: 194
-    marker: {x: -0.22, y: -0.089, z: 2, yaw_deg: 0}
+    marker: {x: -0.146, y: -0.059, z: 2, yaw_deg: 0}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 36.2, y: 15.2, yaw_deg: 90}
   - id: F095
     name: Machine 95
     kind: machine
     tag_id: 195
-    marker: {x: -0.212, y: -0.309, z: 1.8, yaw_deg: 0}
+    marker: {x: -0.141, y: -0.206, z: 1.8, yaw_deg: 0}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 38.8, y: 15.2, yaw_deg: 0}
   - id: F096
     name: Trolley 96
     kind: trolley
     tag_id: 196
-    marker: {x: 0.038, y: 0.112, z: 1, yaw_deg: 90}
+    marker: {x: 0.025, y: 0.074, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 41.4, y: 15.2, yaw_deg: 0}
   - id: F097
     name: Inspection table 97
     kind: quality-check
     tag_id: 197
-    marker: {x: -0.292, y: 0.145, z: 1.1, yaw_deg: 0}
+    marker: {x: -0.195, y: 0.096, z: 1.1, yaw_deg: 0}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 44, y: 15.2, yaw_deg: 90}
   - id: F098
     name: Packing table 98
     kind: packing
     tag_id: 198
-    marker: {x: -0.528, y: 0.18, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.352, y: 0.12, z: 0.9, yaw_deg: 90}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 46.6, y: 15.2, yaw_deg: 90}
   - id: F099
     name: Work table 99
     kind: table
     tag_id: 199
-    marker: {x: -0.031, y: -0.078, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.021, y: -0.052, z: 0.9, yaw_deg: 90}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 49.2, y: 15.2, yaw_deg: -90}
   - id: F100
     name: Conveyor segment 100
     kind: conveyor
     tag_id: 200
-    marker: {x: 0.556, y: -0.087, z: 0.85, yaw_deg: 0}
+    marker: {x: 0.371, y: -0.058, z: 0.85, yaw_deg: 0}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 51.8, y: 15.2, yaw_deg: 0}
   - id: F101
     name: Shelf 101
     kind: shelf
     tag_id: 201
-    marker: {x: 0.454, y: 0.007, z: 2, yaw_deg: 90}
+    marker: {x: 0.303, y: 0.004, z: 2, yaw_deg: 90}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 54.4, y: 15.2, yaw_deg: 90}
   - id: F102
     name: Machine 102
     kind: machine
     tag_id: 202
-    marker: {x: -0.445, y: 0.311, z: 1.8, yaw_deg: 90}
+    marker: {x: -0.297, y: 0.207, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 57, y: 15.2, yaw_deg: -1.8558}
   - id: F103
     name: Trolley 103
     kind: trolley
     tag_id: 203
-    marker: {x: 0.032, y: 0.05, z: 1, yaw_deg: 0}
+    marker: {x: 0.021, y: 0.033, z: 1, yaw_deg: 0}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 2.4, y: 18.4, yaw_deg: -90}
   - id: F104
     name: Inspection table 104
     kind: quality-check
     tag_id: 204
-    marker: {x: 0.09, y: 0.211, z: 1.1, yaw_deg: 90}
+    marker: {x: 0.06, y: 0.141, z: 1.1, yaw_deg: 90}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 5, y: 18.4, yaw_deg: 98.4114}
   - id: F105
     name: Packing table 105
     kind: packing
     tag_id: 205
-    marker: {x: -0.484, y: 0.163, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.323, y: 0.109, z: 0.9, yaw_deg: 90}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 7.6, y: 18.4, yaw_deg: -35.7635}
   - id: F106
     name: Work table 106
     kind: table
     tag_id: 206
-    marker: {x: 0.248, y: -0.01, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.165, y: -0.006, z: 0.9, yaw_deg: 0}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 10.2, y: 18.4, yaw_deg: 0}
   - id: F107
     name: Conveyor segment 107
     kind: conveyor
     tag_id: 207
-    marker: {x: 0.086, y: 0.084, z: 0.85, yaw_deg: 0}
+    marker: {x: 0.057, y: 0.056, z: 0.85, yaw_deg: 0}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 12.8, y: 18.4, yaw_deg: 90}
   - id: F108
     name: Shelf 108
     kind: shelf
     tag_id: 208
-    marker: {x: 0.074, y: -0.103, z: 2, yaw_deg: 0}
+    marker: {x: 0.05, y: -0.068, z: 2, yaw_deg: 0}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 15.4, y: 18.4, yaw_deg: 180}
   - id: F109
     name: Machine 109
     kind: machine
     tag_id: 209
-    marker: {x: -0.274, y: 0.195, z: 1.8, yaw_deg: 90}
+    marker: {x: -0.183, y: 0.13, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 18, y: 18.4, yaw_deg: 180}
   - id: F110
     name: Trolley 110
     kind: trolley
     tag_id: 210
-    marker: {x: -0.16, y: -0.115, z: 1, yaw_deg: 90}
+    marker: {x: -0.107, y: -0.077, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 20.6, y: 18.4, yaw_deg: 180}
   - id: F111
     name: Inspection table 111
     kind: quality-check
     tag_id: 211
-    marker: {x: 0.023, y: -0.113, z: 1.1, yaw_deg: 90}
+    marker: {x: 0.016, y: -0.075, z: 1.1, yaw_deg: 90}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 23.2, y: 18.4, yaw_deg: 89.837}
   - id: F112
     name: Packing table 112
     kind: packing
     tag_id: 212
-    marker: {x: 0.275, y: 0.15, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.183, y: 0.1, z: 0.9, yaw_deg: 0}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 25.8, y: 18.4, yaw_deg: 0}
   - id: F113
     name: Work table 113
     kind: table
     tag_id: 213
-    marker: {x: 0.135, y: -0.081, z: 0.9, yaw_deg: 90}
+    marker: {x: 0.09, y: -0.054, z: 0.9, yaw_deg: 90}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 28.4, y: 18.4, yaw_deg: 169.9137}
   - id: F114
     name: Conveyor segment 114
     kind: conveyor
     tag_id: 214
-    marker: {x: 0.071, y: 0.086, z: 0.85, yaw_deg: 90}
+    marker: {x: 0.047, y: 0.057, z: 0.85, yaw_deg: 90}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 33.6, y: 18.4, yaw_deg: 41.7482}
   - id: F115
     name: Shelf 115
     kind: shelf
     tag_id: 215
-    marker: {x: -0.129, y: 0.007, z: 2, yaw_deg: 90}
+    marker: {x: -0.086, y: 0.004, z: 2, yaw_deg: 90}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 36.2, y: 18.4, yaw_deg: -90}
   - id: F116
     name: Machine 116
     kind: machine
     tag_id: 216
-    marker: {x: -0.035, y: 0.299, z: 1.8, yaw_deg: 0}
+    marker: {x: -0.023, y: 0.199, z: 1.8, yaw_deg: 0}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 38.8, y: 18.4, yaw_deg: 180}
   - id: F117
     name: Trolley 117
     kind: trolley
     tag_id: 217
-    marker: {x: 0.075, y: 0.116, z: 1, yaw_deg: 0}
+    marker: {x: 0.05, y: 0.077, z: 1, yaw_deg: 0}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 41.4, y: 18.4, yaw_deg: 0}
   - id: F118
     name: Inspection table 118
     kind: quality-check
     tag_id: 218
-    marker: {x: 0.22, y: -0.112, z: 1.1, yaw_deg: 0}
+    marker: {x: 0.147, y: -0.075, z: 1.1, yaw_deg: 0}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 44, y: 18.4, yaw_deg: 0}
   - id: F119
     name: Packing table 119
     kind: packing
     tag_id: 219
-    marker: {x: 0.138, y: -0.236, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.092, y: -0.158, z: 0.9, yaw_deg: 0}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 46.6, y: 18.4, yaw_deg: -90}
   - id: F120
     name: Work table 120
     kind: table
     tag_id: 220
-    marker: {x: -0.084, y: -0.026, z: 0.9, yaw_deg: 0}
+    marker: {x: -0.056, y: -0.018, z: 0.9, yaw_deg: 0}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 49.2, y: 18.4, yaw_deg: 180}
   - id: F121
     name: Conveyor segment 121
     kind: conveyor
     tag_id: 221
-    marker: {x: -0.098, y: 0.063, z: 0.85, yaw_deg: 90}
+    marker: {x: -0.065, y: 0.042, z: 0.85, yaw_deg: 90}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 51.8, y: 18.4, yaw_deg: 0}
   - id: F122
     name: Shelf 122
     kind: shelf
     tag_id: 222
-    marker: {x: 0.469, y: -0.069, z: 2, yaw_deg: 90}
+    marker: {x: 0.313, y: -0.046, z: 2, yaw_deg: 90}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 54.4, y: 18.4, yaw_deg: 180}
   - id: F123
     name: Machine 123
     kind: machine
     tag_id: 223
-    marker: {x: -0.209, y: 0.087, z: 1.8, yaw_deg: 90}
+    marker: {x: -0.139, y: 0.058, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 57, y: 18.4, yaw_deg: -161.1021}
   - id: F124
     name: Trolley 124
     kind: trolley
     tag_id: 224
-    marker: {x: -0.222, y: 0.085, z: 1, yaw_deg: 90}
+    marker: {x: -0.148, y: 0.057, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 2.4, y: 21.6, yaw_deg: 0}
   - id: F125
     name: Inspection table 125
     kind: quality-check
     tag_id: 225
-    marker: {x: 0.102, y: 0.022, z: 1.1, yaw_deg: 0}
+    marker: {x: 0.068, y: 0.015, z: 1.1, yaw_deg: 0}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 5, y: 21.6, yaw_deg: 180}
   - id: F126
     name: Packing table 126
     kind: packing
     tag_id: 226
-    marker: {x: -0.178, y: -0.088, z: 0.9, yaw_deg: 0}
+    marker: {x: -0.119, y: -0.058, z: 0.9, yaw_deg: 0}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 7.6, y: 21.6, yaw_deg: -49.5965}
   - id: F127
     name: Work table 127
     kind: table
     tag_id: 227
-    marker: {x: 0.334, y: 0.027, z: 0.9, yaw_deg: 90}
+    marker: {x: 0.223, y: 0.018, z: 0.9, yaw_deg: 90}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 10.2, y: 21.6, yaw_deg: -90}
   - id: F128
     name: Conveyor segment 128
     kind: conveyor
     tag_id: 228
-    marker: {x: 0.598, y: 0.129, z: 0.85, yaw_deg: 0}
+    marker: {x: 0.399, y: 0.086, z: 0.85, yaw_deg: 0}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 12.8, y: 21.6, yaw_deg: 90}
   - id: F129
     name: Shelf 129
     kind: shelf
     tag_id: 229
-    marker: {x: 0.165, y: 0.044, z: 2, yaw_deg: 90}
+    marker: {x: 0.11, y: 0.029, z: 2, yaw_deg: 90}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 15.4, y: 21.6, yaw_deg: -90}
   - id: F130
     name: Machine 130
     kind: machine
     tag_id: 230
-    marker: {x: -0.359, y: -0.317, z: 1.8, yaw_deg: 90}
+    marker: {x: -0.239, y: -0.211, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 18, y: 21.6, yaw_deg: 0}
   - id: F131
     name: Trolley 131
     kind: trolley
     tag_id: 231
-    marker: {x: 0.181, y: 0.027, z: 1, yaw_deg: 90}
+    marker: {x: 0.12, y: 0.018, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 20.6, y: 21.6, yaw_deg: 90}
   - id: F132
     name: Inspection table 132
     kind: quality-check
     tag_id: 232
-    marker: {x: 0.19, y: -0.15, z: 1.1, yaw_deg: 90}
+    marker: {x: 0.127, y: -0.1, z: 1.1, yaw_deg: 90}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 23.2, y: 21.6, yaw_deg: 155.7343}
   - id: F133
     name: Packing table 133
     kind: packing
     tag_id: 233
-    marker: {x: -0.226, y: -0.079, z: 0.9, yaw_deg: 0}
+    marker: {x: -0.151, y: -0.053, z: 0.9, yaw_deg: 0}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 25.8, y: 21.6, yaw_deg: 90}
   - id: F134
     name: Work table 134
     kind: table
     tag_id: 234
-    marker: {x: -0.041, y: 0.03, z: 0.9, yaw_deg: 0}
+    marker: {x: -0.027, y: 0.02, z: 0.9, yaw_deg: 0}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 28.4, y: 21.6, yaw_deg: -90}
   - id: F135
     name: Conveyor segment 135
     kind: conveyor
     tag_id: 235
-    marker: {x: 0.359, y: -0.096, z: 0.85, yaw_deg: 0}
+    marker: {x: 0.239, y: -0.064, z: 0.85, yaw_deg: 0}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 31, y: 21.6, yaw_deg: 180}
   - id: F136
     name: Shelf 136
     kind: shelf
     tag_id: 236
-    marker: {x: 0.443, y: 0.082, z: 2, yaw_deg: 0}
+    marker: {x: 0.295, y: 0.054, z: 2, yaw_deg: 0}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 33.6, y: 21.6, yaw_deg: 180}
   - id: F137
     name: Machine 137
     kind: machine
     tag_id: 237
-    marker: {x: -0.408, y: 0.155, z: 1.8, yaw_deg: 0}
+    marker: {x: -0.272, y: 0.104, z: 1.8, yaw_deg: 0}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 36.2, y: 21.6, yaw_deg: -159.6679}
   - id: F138
     name: Trolley 138
     kind: trolley
     tag_id: 238
-    marker: {x: 0.061, y: -0.042, z: 1, yaw_deg: 0}
+    marker: {x: 0.041, y: -0.028, z: 1, yaw_deg: 0}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 38.8, y: 21.6, yaw_deg: 180}
   - id: F139
     name: Inspection table 139
     kind: quality-check
     tag_id: 239
-    marker: {x: 0.21, y: 0.204, z: 1.1, yaw_deg: 90}
+    marker: {x: 0.14, y: 0.136, z: 1.1, yaw_deg: 90}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 41.4, y: 21.6, yaw_deg: 0}
   - id: F140
     name: Packing table 140
     kind: packing
     tag_id: 240
-    marker: {x: -0.101, y: -0.193, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.067, y: -0.129, z: 0.9, yaw_deg: 90}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 44, y: 21.6, yaw_deg: 0}
   - id: F141
     name: Work table 141
     kind: table
     tag_id: 241
-    marker: {x: -0.308, y: 0.036, z: 0.9, yaw_deg: 0}
+    marker: {x: -0.205, y: 0.024, z: 0.9, yaw_deg: 0}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 46.6, y: 21.6, yaw_deg: 180}
   - id: F142
     name: Conveyor segment 142
     kind: conveyor
     tag_id: 242
-    marker: {x: 0.553, y: 0.016, z: 0.85, yaw_deg: 90}
+    marker: {x: 0.368, y: 0.011, z: 0.85, yaw_deg: 90}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 49.2, y: 21.6, yaw_deg: 90}
   - id: F143
     name: Shelf 143
     kind: shelf
     tag_id: 243
-    marker: {x: 0.243, y: 0.121, z: 2, yaw_deg: 0}
+    marker: {x: 0.162, y: 0.081, z: 2, yaw_deg: 0}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 51.8, y: 21.6, yaw_deg: 19.5866}
   - id: F144
     name: Machine 144
     kind: machine
     tag_id: 244
-    marker: {x: -0.036, y: -0.334, z: 1.8, yaw_deg: 90}
+    marker: {x: -0.024, y: -0.223, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 54.4, y: 21.6, yaw_deg: 0}
   - id: F145
     name: Trolley 145
     kind: trolley
     tag_id: 245
-    marker: {x: 0.106, y: -0.103, z: 1, yaw_deg: 90}
+    marker: {x: 0.071, y: -0.069, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 57, y: 21.6, yaw_deg: 0}
   - id: F146
     name: Inspection table 146
     kind: quality-check
     tag_id: 246
-    marker: {x: 0.345, y: 0.234, z: 1.1, yaw_deg: 0}
+    marker: {x: 0.23, y: 0.156, z: 1.1, yaw_deg: 0}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 2.4, y: 24.8, yaw_deg: 180}
   - id: F147
     name: Packing table 147
     kind: packing
     tag_id: 247
-    marker: {x: 0.503, y: -0.16, z: 0.9, yaw_deg: 90}
+    marker: {x: 0.336, y: -0.107, z: 0.9, yaw_deg: 90}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 5, y: 24.8, yaw_deg: 0}
   - id: F148
     name: Work table 148
     kind: table
     tag_id: 248
-    marker: {x: 0.277, y: -0.179, z: 0.9, yaw_deg: 90}
+    marker: {x: 0.185, y: -0.119, z: 0.9, yaw_deg: 90}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 7.6, y: 24.8, yaw_deg: 124.9571}
   - id: F149
     name: Conveyor segment 149
     kind: conveyor
     tag_id: 249
-    marker: {x: 0.006, y: -0.127, z: 0.85, yaw_deg: 0}
+    marker: {x: 0.004, y: -0.085, z: 0.85, yaw_deg: 0}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 10.2, y: 24.8, yaw_deg: 0}
   - id: F150
     name: Shelf 150
     kind: shelf
     tag_id: 250
-    marker: {x: -0.219, y: -0.16, z: 2, yaw_deg: 0}
+    marker: {x: -0.146, y: -0.107, z: 2, yaw_deg: 0}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 12.8, y: 24.8, yaw_deg: 20.9156}
   - id: F151
     name: Machine 151
     kind: machine
     tag_id: 251
-    marker: {x: -0.426, y: -0.297, z: 1.8, yaw_deg: 90}
+    marker: {x: -0.284, y: -0.198, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 15.4, y: 24.8, yaw_deg: 90}
   - id: F152
     name: Trolley 152
     kind: trolley
     tag_id: 252
-    marker: {x: -0.113, y: 0.001, z: 1, yaw_deg: 90}
+    marker: {x: -0.076, y: 0.001, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 18, y: 24.8, yaw_deg: -90}
   - id: F153
     name: Inspection table 153
     kind: quality-check
     tag_id: 253
-    marker: {x: 0.044, y: -0.159, z: 1.1, yaw_deg: 90}
+    marker: {x: 0.029, y: -0.106, z: 1.1, yaw_deg: 90}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 20.6, y: 24.8, yaw_deg: 122.4371}
   - id: F154
     name: Packing table 154
     kind: packing
     tag_id: 254
-    marker: {x: 0.269, y: -0.249, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.179, y: -0.166, z: 0.9, yaw_deg: 0}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 23.2, y: 24.8, yaw_deg: -42.8628}
   - id: F155
     name: Work table 155
     kind: table
     tag_id: 255
-    marker: {x: 0.352, y: -0.079, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.235, y: -0.053, z: 0.9, yaw_deg: 0}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 25.8, y: 24.8, yaw_deg: 90}
   - id: F156
     name: Conveyor segment 156
     kind: conveyor
     tag_id: 256
-    marker: {x: -0.433, y: -0.078, z: 0.85, yaw_deg: 90}
+    marker: {x: -0.289, y: -0.052, z: 0.85, yaw_deg: 90}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 28.4, y: 24.8, yaw_deg: -65.9424}
   - id: F157
     name: Shelf 157
     kind: shelf
     tag_id: 257
-    marker: {x: 0.112, y: 0.027, z: 2, yaw_deg: 0}
+    marker: {x: 0.075, y: 0.018, z: 2, yaw_deg: 0}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 31, y: 24.8, yaw_deg: 90}
   - id: F158
     name: Machine 158
     kind: machine
     tag_id: 258
-    marker: {x: 0.221, y: 0.149, z: 1.8, yaw_deg: 0}
+    marker: {x: 0.147, y: 0.099, z: 1.8, yaw_deg: 0}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 33.6, y: 24.8, yaw_deg: 72.0247}
   - id: F159
     name: Trolley 159
     kind: trolley
     tag_id: 259
-    marker: {x: 0.048, y: 0.012, z: 1, yaw_deg: 0}
+    marker: {x: 0.032, y: 0.008, z: 1, yaw_deg: 0}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 36.2, y: 24.8, yaw_deg: 0}
   - id: F160
     name: Inspection table 160
     kind: quality-check
     tag_id: 260
-    marker: {x: 0.12, y: 0.216, z: 1.1, yaw_deg: 90}
+    marker: {x: 0.08, y: 0.144, z: 1.1, yaw_deg: 90}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 38.8, y: 24.8, yaw_deg: 180}
   - id: F161
     name: Packing table 161
     kind: packing
     tag_id: 261
-    marker: {x: 0.157, y: -0.247, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.105, y: -0.165, z: 0.9, yaw_deg: 0}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 41.4, y: 24.8, yaw_deg: -52.1908}
   - id: F162
     name: Work table 162
     kind: table
     tag_id: 262
-    marker: {x: -0.15, y: 0.145, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.1, y: 0.097, z: 0.9, yaw_deg: 90}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 44, y: 24.8, yaw_deg: 87.7169}
   - id: F163
     name: Conveyor segment 163
     kind: conveyor
     tag_id: 263
-    marker: {x: -0.461, y: 0.149, z: 0.85, yaw_deg: 90}
+    marker: {x: -0.308, y: 0.099, z: 0.85, yaw_deg: 90}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 46.6, y: 24.8, yaw_deg: 90}
   - id: F164
     name: Shelf 164
     kind: shelf
     tag_id: 264
-    marker: {x: -0.347, y: 0.086, z: 2, yaw_deg: 90}
+    marker: {x: -0.232, y: 0.058, z: 2, yaw_deg: 90}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 49.2, y: 24.8, yaw_deg: 0}
   - id: F165
     name: Machine 165
     kind: machine
     tag_id: 265
-    marker: {x: 0.269, y: -0.111, z: 1.8, yaw_deg: 90}
+    marker: {x: 0.18, y: -0.074, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 51.8, y: 24.8, yaw_deg: -92.8434}
   - id: F166
     name: Trolley 166
     kind: trolley
     tag_id: 266
-    marker: {x: 0.173, y: -0.125, z: 1, yaw_deg: 0}
+    marker: {x: 0.115, y: -0.083, z: 1, yaw_deg: 0}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 54.4, y: 24.8, yaw_deg: 0}
   - id: F167
     name: Inspection table 167
     kind: quality-check
     tag_id: 267
-    marker: {x: 0.17, y: 0.048, z: 1.1, yaw_deg: 90}
+    marker: {x: 0.113, y: 0.032, z: 1.1, yaw_deg: 90}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 57, y: 24.8, yaw_deg: 43.3596}
   - id: F168
     name: Packing table 168
     kind: packing
     tag_id: 268
-    marker: {x: 0.273, y: 0.264, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.182, y: 0.176, z: 0.9, yaw_deg: 0}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 2.4, y: 28, yaw_deg: 0}
   - id: F169
     name: Work table 169
     kind: table
     tag_id: 269
-    marker: {x: -0.107, y: 0.201, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.071, y: 0.134, z: 0.9, yaw_deg: 90}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 5, y: 28, yaw_deg: 90}
   - id: F170
     name: Conveyor segment 170
     kind: conveyor
     tag_id: 270
-    marker: {x: -0.087, y: -0.017, z: 0.85, yaw_deg: 0}
+    marker: {x: -0.058, y: -0.011, z: 0.85, yaw_deg: 0}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 7.6, y: 28, yaw_deg: -90}
   - id: F171
     name: Shelf 171
     kind: shelf
     tag_id: 271
-    marker: {x: 0.441, y: -0.022, z: 2, yaw_deg: 0}
+    marker: {x: 0.294, y: -0.015, z: 2, yaw_deg: 0}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 12.8, y: 28, yaw_deg: 180}
   - id: F172
     name: Machine 172
     kind: machine
     tag_id: 272
-    marker: {x: 0.103, y: -0.19, z: 1.8, yaw_deg: 90}
+    marker: {x: 0.069, y: -0.127, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 15.4, y: 28, yaw_deg: 90}
   - id: F173
     name: Trolley 173
     kind: trolley
     tag_id: 273
-    marker: {x: 0.169, y: -0.093, z: 1, yaw_deg: 0}
+    marker: {x: 0.113, y: -0.062, z: 1, yaw_deg: 0}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 18, y: 28, yaw_deg: -20.4498}
   - id: F174
     name: Inspection table 174
     kind: quality-check
     tag_id: 274
-    marker: {x: 0.197, y: -0.151, z: 1.1, yaw_deg: 90}
+    marker: {x: 0.132, y: -0.101, z: 1.1, yaw_deg: 90}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 23.2, y: 28, yaw_deg: 180}
   - id: F175
     name: Packing table 175
     kind: packing
     tag_id: 275
-    marker: {x: -0.332, y: 0.179, z: 0.9, yaw_deg: 0}
+    marker: {x: -0.221, y: 0.119, z: 0.9, yaw_deg: 0}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 25.8, y: 28, yaw_deg: -76.6929}
   - id: F176
     name: Work table 176
     kind: table
     tag_id: 276
-    marker: {x: 0.317, y: -0.054, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.212, y: -0.036, z: 0.9, yaw_deg: 0}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 33.6, y: 28, yaw_deg: 180}
   - id: F177
     name: Conveyor segment 177
     kind: conveyor
     tag_id: 277
-    marker: {x: 0.297, y: -0.04, z: 0.85, yaw_deg: 90}
+    marker: {x: 0.198, y: -0.027, z: 0.85, yaw_deg: 90}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 36.2, y: 28, yaw_deg: -90}
   - id: F178
     name: Shelf 178
     kind: shelf
     tag_id: 278
-    marker: {x: -0.113, y: -0.054, z: 2, yaw_deg: 90}
+    marker: {x: -0.075, y: -0.036, z: 2, yaw_deg: 90}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 44, y: 28, yaw_deg: -178.2756}
   - id: F179
     name: Machine 179
     kind: machine
     tag_id: 279
-    marker: {x: -0.144, y: 0.209, z: 1.8, yaw_deg: 90}
+    marker: {x: -0.096, y: 0.139, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 46.6, y: 28, yaw_deg: 90}
   - id: F180
     name: Trolley 180
     kind: trolley
     tag_id: 280
-    marker: {x: -0.03, y: 0.117, z: 1, yaw_deg: 90}
+    marker: {x: -0.02, y: 0.078, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 54.4, y: 28, yaw_deg: 90}
   - id: F181
     name: Inspection table 181
     kind: quality-check
     tag_id: 281
-    marker: {x: 0.334, y: 0.137, z: 1.1, yaw_deg: 0}
+    marker: {x: 0.223, y: 0.091, z: 1.1, yaw_deg: 0}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 57, y: 28, yaw_deg: -90}
   - id: F182
     name: Packing table 182
     kind: packing
     tag_id: 282
-    marker: {x: -0.285, y: -0.265, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.19, y: -0.176, z: 0.9, yaw_deg: 90}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 2.4, y: 31.2, yaw_deg: 90}
   - id: F183
     name: Work table 183
     kind: table
     tag_id: 283
-    marker: {x: -0.151, y: 0.14, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.1, y: 0.093, z: 0.9, yaw_deg: 90}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 5, y: 31.2, yaw_deg: 0}
   - id: F184
     name: Conveyor segment 184
     kind: conveyor
     tag_id: 284
-    marker: {x: 0.56, y: 0.121, z: 0.85, yaw_deg: 90}
+    marker: {x: 0.373, y: 0.081, z: 0.85, yaw_deg: 90}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 7.6, y: 31.2, yaw_deg: 0}
   - id: F185
     name: Shelf 185
     kind: shelf
     tag_id: 285
-    marker: {x: -0.476, y: -0.04, z: 2, yaw_deg: 90}
+    marker: {x: -0.318, y: -0.027, z: 2, yaw_deg: 90}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 10.2, y: 31.2, yaw_deg: 0}
   - id: F186
     name: Machine 186
     kind: machine
     tag_id: 286
-    marker: {x: 0.247, y: -0.188, z: 1.8, yaw_deg: 0}
+    marker: {x: 0.165, y: -0.125, z: 1.8, yaw_deg: 0}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 12.8, y: 31.2, yaw_deg: -90}
   - id: F187
     name: Trolley 187
     kind: trolley
     tag_id: 287
-    marker: {x: 0.197, y: 0.138, z: 1, yaw_deg: 90}
+    marker: {x: 0.132, y: 0.092, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 15.4, y: 31.2, yaw_deg: 180}
   - id: F188
     name: Inspection table 188
     kind: quality-check
     tag_id: 288
-    marker: {x: 0.165, y: 0.053, z: 1.1, yaw_deg: 90}
+    marker: {x: 0.11, y: 0.035, z: 1.1, yaw_deg: 90}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 18, y: 31.2, yaw_deg: 180}
   - id: F189
     name: Packing table 189
     kind: packing
     tag_id: 289
-    marker: {x: -0.194, y: -0.23, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.13, y: -0.154, z: 0.9, yaw_deg: 90}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 20.6, y: 31.2, yaw_deg: 0}
   - id: F190
     name: Work table 190
     kind: table
     tag_id: 290
-    marker: {x: 0.104, y: 0.147, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.069, y: 0.098, z: 0.9, yaw_deg: 0}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 23.2, y: 31.2, yaw_deg: 90}
   - id: F191
     name: Conveyor segment 191
     kind: conveyor
     tag_id: 291
-    marker: {x: 0.198, y: 0.063, z: 0.85, yaw_deg: 90}
+    marker: {x: 0.132, y: 0.042, z: 0.85, yaw_deg: 90}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 25.8, y: 31.2, yaw_deg: 0}
   - id: F192
     name: Shelf 192
     kind: shelf
     tag_id: 292
-    marker: {x: -0.465, y: -0.033, z: 2, yaw_deg: 0}
+    marker: {x: -0.31, y: -0.022, z: 2, yaw_deg: 0}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 28.4, y: 31.2, yaw_deg: 0}
   - id: F193
     name: Machine 193
     kind: machine
     tag_id: 293
-    marker: {x: -0.322, y: -0.132, z: 1.8, yaw_deg: 90}
+    marker: {x: -0.214, y: -0.088, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 31, y: 31.2, yaw_deg: 0}
   - id: F194
     name: Trolley 194
     kind: trolley
     tag_id: 294
-    marker: {x: -0.151, y: -0.117, z: 1, yaw_deg: 0}
+    marker: {x: -0.101, y: -0.078, z: 1, yaw_deg: 0}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 33.6, y: 31.2, yaw_deg: 0}
   - id: F195
     name: Inspection table 195
     kind: quality-check
     tag_id: 295
-    marker: {x: 0.268, y: 0.218, z: 1.1, yaw_deg: 0}
+    marker: {x: 0.178, y: 0.145, z: 1.1, yaw_deg: 0}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 36.2, y: 31.2, yaw_deg: -107.6334}
   - id: F196
     name: Packing table 196
     kind: packing
     tag_id: 296
-    marker: {x: 0.273, y: -0.243, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.182, y: -0.162, z: 0.9, yaw_deg: 0}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 38.8, y: 31.2, yaw_deg: -90}
   - id: F197
     name: Work table 197
     kind: table
     tag_id: 297
-    marker: {x: -0.283, y: -0.208, z: 0.9, yaw_deg: 0}
+    marker: {x: -0.189, y: -0.139, z: 0.9, yaw_deg: 0}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 41.4, y: 31.2, yaw_deg: 90}
   - id: F198
     name: Conveyor segment 198
     kind: conveyor
     tag_id: 298
-    marker: {x: 0.534, y: -0.148, z: 0.85, yaw_deg: 0}
+    marker: {x: 0.356, y: -0.099, z: 0.85, yaw_deg: 0}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 44, y: 31.2, yaw_deg: 180}
   - id: F199
     name: Shelf 199
     kind: shelf
     tag_id: 299
-    marker: {x: -0.008, y: 0.116, z: 2, yaw_deg: 90}
+    marker: {x: -0.005, y: 0.078, z: 2, yaw_deg: 90}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 46.6, y: 31.2, yaw_deg: 9.9057}
   - id: F200
     name: Machine 200
     kind: machine
     tag_id: 300
-    marker: {x: -0.324, y: -0.021, z: 1.8, yaw_deg: 90}
+    marker: {x: -0.216, y: -0.014, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 49.2, y: 31.2, yaw_deg: 119.1401}
   - id: F201
     name: Trolley 201
     kind: trolley
     tag_id: 301
-    marker: {x: 0.037, y: 0.048, z: 1, yaw_deg: 90}
+    marker: {x: 0.024, y: 0.032, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 51.8, y: 31.2, yaw_deg: 0}
   - id: F202
     name: Inspection table 202
     kind: quality-check
     tag_id: 302
-    marker: {x: 0.291, y: 0.132, z: 1.1, yaw_deg: 0}
+    marker: {x: 0.194, y: 0.088, z: 1.1, yaw_deg: 0}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 54.4, y: 31.2, yaw_deg: 180}
   - id: F203
     name: Packing table 203
     kind: packing
     tag_id: 303
-    marker: {x: -0.098, y: -0.166, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.065, y: -0.111, z: 0.9, yaw_deg: 90}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 57, y: 31.2, yaw_deg: 55.4575}
   - id: F204
     name: Work table 204
     kind: table
     tag_id: 304
-    marker: {x: 0.34, y: -0.231, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.227, y: -0.154, z: 0.9, yaw_deg: 0}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 2.4, y: 34.4, yaw_deg: -90}
   - id: F205
     name: Conveyor segment 205
     kind: conveyor
     tag_id: 305
-    marker: {x: -0.26, y: 0.077, z: 0.85, yaw_deg: 0}
+    marker: {x: -0.173, y: 0.051, z: 0.85, yaw_deg: 0}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 5, y: 34.4, yaw_deg: -90}
   - id: F206
     name: Shelf 206
     kind: shelf
     tag_id: 306
-    marker: {x: -0.066, y: 0.096, z: 2, yaw_deg: 90}
+    marker: {x: -0.044, y: 0.064, z: 2, yaw_deg: 90}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 7.6, y: 34.4, yaw_deg: -90}
   - id: F207
     name: Machine 207
     kind: machine
     tag_id: 307
-    marker: {x: -0.111, y: 0.249, z: 1.8, yaw_deg: 0}
+    marker: {x: -0.074, y: 0.166, z: 1.8, yaw_deg: 0}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 10.2, y: 34.4, yaw_deg: -90}
   - id: F208
     name: Trolley 208
     kind: trolley
     tag_id: 308
-    marker: {x: 0.079, y: 0.029, z: 1, yaw_deg: 90}
+    marker: {x: 0.053, y: 0.019, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 12.8, y: 34.4, yaw_deg: -90}
   - id: F209
     name: Inspection table 209
     kind: quality-check
     tag_id: 309
-    marker: {x: 0.066, y: 0.043, z: 1.1, yaw_deg: 0}
+    marker: {x: 0.044, y: 0.029, z: 1.1, yaw_deg: 0}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 15.4, y: 34.4, yaw_deg: 180}
   - id: F210
     name: Packing table 210
     kind: packing
     tag_id: 310
-    marker: {x: 0.087, y: 0.236, z: 0.9, yaw_deg: 90}
+    marker: {x: 0.058, y: 0.157, z: 0.9, yaw_deg: 90}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 18, y: 34.4, yaw_deg: -51.7032}
   - id: F211
     name: Work table 211
     kind: table
     tag_id: 311
-    marker: {x: -0.038, y: 0.064, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.025, y: 0.043, z: 0.9, yaw_deg: 90}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 20.6, y: 34.4, yaw_deg: 101.4181}
   - id: F212
     name: Conveyor segment 212
     kind: conveyor
     tag_id: 312
-    marker: {x: -0.562, y: -0.079, z: 0.85, yaw_deg: 90}
+    marker: {x: -0.374, y: -0.053, z: 0.85, yaw_deg: 90}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 23.2, y: 34.4, yaw_deg: -155.5825}
   - id: F213
     name: Shelf 213
     kind: shelf
     tag_id: 313
-    marker: {x: 0.03, y: -0.071, z: 2, yaw_deg: 90}
+    marker: {x: 0.02, y: -0.047, z: 2, yaw_deg: 90}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 25.8, y: 34.4, yaw_deg: -129.0701}
   - id: F214
     name: Machine 214
     kind: machine
     tag_id: 314
-    marker: {x: 0.321, y: 0.019, z: 1.8, yaw_deg: 90}
+    marker: {x: 0.214, y: 0.013, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 28.4, y: 34.4, yaw_deg: 180}
   - id: F215
     name: Trolley 215
     kind: trolley
     tag_id: 315
-    marker: {x: 0.121, y: 0.079, z: 1, yaw_deg: 90}
+    marker: {x: 0.081, y: 0.052, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 31, y: 34.4, yaw_deg: -90}
   - id: F216
     name: Inspection table 216
     kind: quality-check
     tag_id: 316
-    marker: {x: 0.296, y: -0.041, z: 1.1, yaw_deg: 0}
+    marker: {x: 0.197, y: -0.027, z: 1.1, yaw_deg: 0}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 33.6, y: 34.4, yaw_deg: 90}
   - id: F217
     name: Packing table 217
     kind: packing
     tag_id: 317
-    marker: {x: 0.029, y: 0.174, z: 0.9, yaw_deg: 90}
+    marker: {x: 0.019, y: 0.116, z: 0.9, yaw_deg: 90}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 36.2, y: 34.4, yaw_deg: 0}
   - id: F218
     name: Work table 218
     kind: table
     tag_id: 318
-    marker: {x: -0.087, y: 0.029, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.058, y: 0.019, z: 0.9, yaw_deg: 90}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 38.8, y: 34.4, yaw_deg: 90}
   - id: F219
     name: Conveyor segment 219
     kind: conveyor
     tag_id: 319
-    marker: {x: -0.49, y: 0.004, z: 0.85, yaw_deg: 0}
+    marker: {x: -0.327, y: 0.003, z: 0.85, yaw_deg: 0}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 41.4, y: 34.4, yaw_deg: -23.2738}
   - id: F220
     name: Shelf 220
     kind: shelf
     tag_id: 320
-    marker: {x: 0.271, y: 0.067, z: 2, yaw_deg: 0}
+    marker: {x: 0.181, y: 0.045, z: 2, yaw_deg: 0}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 44, y: 34.4, yaw_deg: 0}
   - id: F221
     name: Machine 221
     kind: machine
     tag_id: 321
-    marker: {x: 0.436, y: -0.053, z: 1.8, yaw_deg: 90}
+    marker: {x: 0.291, y: -0.035, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 46.6, y: 34.4, yaw_deg: -90}
   - id: F222
     name: Trolley 222
     kind: trolley
     tag_id: 322
-    marker: {x: -0.152, y: 0.027, z: 1, yaw_deg: 90}
+    marker: {x: -0.101, y: 0.018, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 49.2, y: 34.4, yaw_deg: 180}
   - id: F223
     name: Inspection table 223
     kind: quality-check
     tag_id: 323
-    marker: {x: -0.135, y: -0.091, z: 1.1, yaw_deg: 0}
+    marker: {x: -0.09, y: -0.061, z: 1.1, yaw_deg: 0}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 51.8, y: 34.4, yaw_deg: 0}
   - id: F224
     name: Packing table 224
     kind: packing
     tag_id: 324
-    marker: {x: -0.307, y: -0.065, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.205, y: -0.044, z: 0.9, yaw_deg: 90}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 54.4, y: 34.4, yaw_deg: -90}
   - id: F225
     name: Work table 225
     kind: table
     tag_id: 325
-    marker: {x: 0.434, y: 0.11, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.289, y: 0.073, z: 0.9, yaw_deg: 0}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 57, y: 34.4, yaw_deg: 90}
   - id: F226
     name: Conveyor segment 226
     kind: conveyor
     tag_id: 326
-    marker: {x: -0.473, y: 0.079, z: 0.85, yaw_deg: 90}
+    marker: {x: -0.316, y: 0.052, z: 0.85, yaw_deg: 90}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 2.4, y: 37.6, yaw_deg: 0}
   - id: F227
     name: Shelf 227
     kind: shelf
     tag_id: 327
-    marker: {x: 0.423, y: 0.142, z: 2, yaw_deg: 90}
+    marker: {x: 0.282, y: 0.095, z: 2, yaw_deg: 90}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 5, y: 37.6, yaw_deg: 90}
   - id: F228
     name: Machine 228
     kind: machine
     tag_id: 328
-    marker: {x: -0.402, y: 0.299, z: 1.8, yaw_deg: 0}
+    marker: {x: -0.268, y: 0.199, z: 1.8, yaw_deg: 0}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 7.6, y: 37.6, yaw_deg: -151.8021}
   - id: F229
     name: Trolley 229
     kind: trolley
     tag_id: 329
-    marker: {x: -0.102, y: -0.068, z: 1, yaw_deg: 90}
+    marker: {x: -0.068, y: -0.046, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 10.2, y: 37.6, yaw_deg: 90}
   - id: F230
     name: Inspection table 230
     kind: quality-check
     tag_id: 330
-    marker: {x: -0.035, y: -0.1, z: 1.1, yaw_deg: 0}
+    marker: {x: -0.023, y: -0.067, z: 1.1, yaw_deg: 0}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 12.8, y: 37.6, yaw_deg: 0}
   - id: F231
     name: Packing table 231
     kind: packing
     tag_id: 331
-    marker: {x: 0.214, y: -0.127, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.142, y: -0.084, z: 0.9, yaw_deg: 0}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 15.4, y: 37.6, yaw_deg: 0}
   - id: F232
     name: Work table 232
     kind: table
     tag_id: 332
-    marker: {x: -0.359, y: 0.195, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.24, y: 0.13, z: 0.9, yaw_deg: 90}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 18, y: 37.6, yaw_deg: 41.9643}
   - id: F233
     name: Conveyor segment 233
     kind: conveyor
     tag_id: 333
-    marker: {x: -0.15, y: 0.096, z: 0.85, yaw_deg: 90}
+    marker: {x: -0.1, y: 0.064, z: 0.85, yaw_deg: 90}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 20.6, y: 37.6, yaw_deg: 90}
   - id: F234
     name: Shelf 234
     kind: shelf
     tag_id: 334
-    marker: {x: -0.081, y: 0.055, z: 2, yaw_deg: 90}
+    marker: {x: -0.054, y: 0.036, z: 2, yaw_deg: 90}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 23.2, y: 37.6, yaw_deg: -90}
   - id: F235
     name: Machine 235
     kind: machine
     tag_id: 335
-    marker: {x: 0.22, y: 0.142, z: 1.8, yaw_deg: 90}
+    marker: {x: 0.146, y: 0.095, z: 1.8, yaw_deg: 90}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 25.8, y: 37.6, yaw_deg: 180}
   - id: F236
     name: Trolley 236
     kind: trolley
     tag_id: 336
-    marker: {x: -0.216, y: -0.084, z: 1, yaw_deg: 0}
+    marker: {x: -0.144, y: -0.056, z: 1, yaw_deg: 0}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 28.4, y: 37.6, yaw_deg: 0}
   - id: F237
     name: Inspection table 237
     kind: quality-check
     tag_id: 337
-    marker: {x: -0.046, y: 0.005, z: 1.1, yaw_deg: 90}
+    marker: {x: -0.031, y: 0.003, z: 1.1, yaw_deg: 90}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 31, y: 37.6, yaw_deg: 0}
   - id: F238
     name: Packing table 238
     kind: packing
     tag_id: 338
-    marker: {x: 0.051, y: 0.045, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.034, y: 0.03, z: 0.9, yaw_deg: 0}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 33.6, y: 37.6, yaw_deg: 180}
   - id: F239
     name: Work table 239
     kind: table
     tag_id: 339
-    marker: {x: -0.055, y: -0.157, z: 0.9, yaw_deg: 90}
+    marker: {x: -0.037, y: -0.105, z: 0.9, yaw_deg: 90}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 36.2, y: 37.6, yaw_deg: 180}
   - id: F240
     name: Conveyor segment 240
     kind: conveyor
     tag_id: 340
-    marker: {x: -0.339, y: -0.097, z: 0.85, yaw_deg: 0}
+    marker: {x: -0.226, y: -0.065, z: 0.85, yaw_deg: 0}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 38.8, y: 37.6, yaw_deg: -90}
   - id: F241
     name: Shelf 241
     kind: shelf
     tag_id: 341
-    marker: {x: 0.103, y: 0.051, z: 2, yaw_deg: 0}
+    marker: {x: 0.069, y: 0.034, z: 2, yaw_deg: 0}
     box: {size: [1.8, 0.6, 2], origin: [0, 0, 0]}
     expected_pose: {x: 41.4, y: 37.6, yaw_deg: 0}
   - id: F242
     name: Machine 242
     kind: machine
     tag_id: 342
-    marker: {x: 0.124, y: -0.117, z: 1.8, yaw_deg: 0}
+    marker: {x: 0.083, y: -0.078, z: 1.8, yaw_deg: 0}
     box: {size: [1.5, 1.2, 1.8], origin: [0, 0, 0]}
     expected_pose: {x: 44, y: 37.6, yaw_deg: -90}
   - id: F243
     name: Trolley 243
     kind: trolley
     tag_id: 343
-    marker: {x: 0.205, y: -0.01, z: 1, yaw_deg: 90}
+    marker: {x: 0.137, y: -0.006, z: 1, yaw_deg: 90}
     box: {size: [0.8, 0.5, 1], origin: [0, 0, 0]}
     expected_pose: {x: 46.6, y: 37.6, yaw_deg: -90}
   - id: F244
     name: Inspection table 244
     kind: quality-check
     tag_id: 344
-    marker: {x: -0.014, y: -0.201, z: 1.1, yaw_deg: 90}
+    marker: {x: -0.009, y: -0.134, z: 1.1, yaw_deg: 90}
     box: {size: [1.2, 0.8, 1.1], origin: [0, 0, 0]}
     expected_pose: {x: 49.2, y: 37.6, yaw_deg: -90}
   - id: F245
     name: Packing table 245
     kind: packing
     tag_id: 345
-    marker: {x: 0.537, y: -0.19, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.358, y: -0.126, z: 0.9, yaw_deg: 0}
     box: {size: [1.8, 0.9, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 51.8, y: 37.6, yaw_deg: -75.6186}
   - id: F246
     name: Work table 246
     kind: table
     tag_id: 346
-    marker: {x: 0.409, y: -0.205, z: 0.9, yaw_deg: 90}
+    marker: {x: 0.273, y: -0.137, z: 0.9, yaw_deg: 90}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 54.4, y: 37.6, yaw_deg: 180}
   - id: F247
     name: Conveyor segment 247
     kind: conveyor
     tag_id: 347
-    marker: {x: 0.544, y: 0.093, z: 0.85, yaw_deg: 0}
+    marker: {x: 0.363, y: 0.062, z: 0.85, yaw_deg: 0}
     box: {size: [2, 0.6, 0.85], origin: [0, 0, 0]}
     expected_pose: {x: 57, y: 37.6, yaw_deg: 90}
 simulation:

@@ -60,7 +60,7 @@ def main():
     w("  approximate_position: {x: 30, y: 20, z: 9.2}")
     w("markers:")
     w("  family: tagStandard52h13")
-    w("  size: 0.15")
+    w("  size: 0.25")
     w("  edge: outer")
     w("landmarks:")
     for i, (lid, x, y, z, yaw) in enumerate(LANDMARKS):
@@ -82,8 +82,8 @@ def main():
                 continue
             kind, name, (l, wd, h) = KINDS[n % len(KINDS)]
             yaw = rng.choice([0, 90, 180, -90, rng.uniform(-180, 180)])
-            mx = round(rng.uniform(-0.3, 0.3) * l, 3)
-            my = round(rng.uniform(-0.3, 0.3) * wd, 3)
+            mx = round(rng.uniform(-0.2, 0.2) * l, 3)
+            my = round(rng.uniform(-0.2, 0.2) * wd, 3)
             n += 1
             fid = f"F{n:03d}"
             w(f"  - id: {fid}")

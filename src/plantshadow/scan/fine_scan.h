@@ -38,7 +38,7 @@ namespace plantshadow {
 
 struct FastFineScanOptions {
   double target_quad_px = 110.0;
-  double min_quad_px = 45.0;
+  double min_quad_px = 22.0;
   double view_margin = 0.2;  // members lie within (1 - margin) of the half image
   double approach_offset_deg = 0.15;
   double slew_speed = 1.0;
