@@ -18,6 +18,9 @@ void CaptureFlags::AddTo(CLI::App& app) {
   app.add_option("--camera", camera, "Camera URI: sim:, vapix://USER@HOST[:PORT], onvif://USER@HOST[:PORT][/PATH]");
   app.add_option("--credentials", credentials, "File with the camera password (mode 0600), if "
                  "PLANTSHADOW_CAMERA_PASSWORD is not set");
+  app.add_option("--settle-s", settle_s,
+                 "Real cameras: seconds after the camera reports rest before a frame counts (default 0.15)")
+      ->check(CLI::Range(0.0, 10.0));
   app.add_flag("--quiet", quiet, "No progress on stderr");
 }
 
@@ -79,6 +82,7 @@ int RunCaptureCommand(const Plant& plant, const std::string& plant_yaml, const s
   OpenCameraOptions open;
   open.seed = options.seed;
   if (!flags.credentials.empty()) open.credentials_file = flags.credentials;
+  if (flags.settle_s) open.vapix.settle_delay_s = open.onvif.settle_delay_s = *flags.settle_s;
   const std::string kept = " (nothing in " + out.string() + " was changed" +
                            (flags.resume.empty() ? std::string(")") : "; the interrupted capture is kept for --resume)");
   auto camera = OpenCamera(plant, options.camera_uri, open);

@@ -19,6 +19,7 @@ struct CaptureFlags {
   std::string profile;
   std::string camera;
   std::string credentials;  // a 0600 file with the camera password
+  std::optional<double> settle_s;  // real cameras: rest -> first usable frame (driver default 0.15 s)
   std::string resume;       // an output folder with an interrupted capture (not added by AddTo)
   bool quiet = false;
 
