@@ -2,4 +2,4 @@
 # Eq. 23, pan offset, tilt-axis offset) and zoom (focal length per zoom step).
 plantshadow_library(calibrate
   DEPS plantshadow_core plantshadow_geometry plantshadow_plant plantshadow_vision plantshadow_camera
-  TEST_DEPS plantshadow_camera_sim)
+  TEST_DEPS plantshadow_camera_sim plantshadow_capture plantshadow_survey)

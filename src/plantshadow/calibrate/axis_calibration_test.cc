@@ -3,13 +3,15 @@
 #include <gtest/gtest.h>
 
 #include "plantshadow/camera/sim/sim_ptz_camera.h"
+#include "plantshadow/capture/capture.h"
 #include "plantshadow/core/units.h"
 #include "plantshadow/plant/scenarios.h"
+#include "plantshadow/survey/report.h"
 
 namespace plantshadow {
 namespace {
 
-const AprilTagDetector& Detector() {
+AprilTagDetector& Detector() {
   static AprilTagDetector detector = std::move(AprilTagDetector::Create({}).value());
   return detector;
 }
@@ -70,6 +72,29 @@ TEST(CalibrateAxes, RecoversTheVirtualCamerasErrorModel) {
   EXPECT_TRUE(profile.Check().ok());
   EXPECT_DOUBLE_EQ(profile.pan_backlash, result->pan_backlash);
   EXPECT_GT(result->camera_seconds, 1.0);
+
+  // The profile is what a capture of this camera needs (capture --profile).
+  auto fresh = SimPtzCamera::Create(plant);
+  ASSERT_TRUE(fresh.ok());
+  CaptureOptions capture;
+  capture.profile = profile;
+  auto captured = RunCapture(plant, **fresh, Detector(), capture);
+  ASSERT_TRUE(captured.ok()) << captured.error().ToString();
+  auto acc = CompareWithTruth(captured->solution.shadow, plant.simulation);
+  ASSERT_TRUE(acc.has_value());
+  EXPECT_EQ(acc->facilities.size(), plant.facilities.size());
+  EXPECT_LT(acc->max_xy_error, 0.010) << captured->report_json;
+  EXPECT_LT(RadToDeg(acc->max_abs_yaw_error), 0.3);
+  // The paper's default profile does not fit this camera: markedly worse.
+  auto again = SimPtzCamera::Create(plant);
+  ASSERT_TRUE(again.ok());
+  auto uncalibrated = RunCapture(plant, **again, Detector(), {});
+  ASSERT_TRUE(uncalibrated.ok()) << uncalibrated.error().ToString();
+  auto acc0 = CompareWithTruth(uncalibrated->solution.shadow, plant.simulation);
+  ASSERT_TRUE(acc0.has_value());
+  std::cout << "capture: max xy error " << 1000 * acc->max_xy_error << " mm with the calibrated profile, "
+            << 1000 * acc0->max_xy_error << " mm with the paper's default\n";
+  EXPECT_GT(acc0->max_xy_error, 2 * acc->max_xy_error);
 }
 
 TEST(CalibrateAxes, NoCameraPoseIsAClearError) {
