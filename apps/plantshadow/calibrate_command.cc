@@ -32,6 +32,7 @@ struct CalibrateArgs {
   std::optional<unsigned> seed;
   bool marks_at_expected_pose = false;
   int repeats = 0;
+  std::optional<double> settle_s;
 };
 
 Result<Rigid3d> ParsePose(const std::string& text) {
@@ -68,6 +69,8 @@ void AddCommon(CLI::App* app, CalibrateArgs& a) {
   app->add_flag("--marks-at-expected-pose", a.marks_at_expected_pose,
                 "Use the measure marks at their expected poses as references too (a layout placed for calibration)");
   app->add_option("--repeats", a.repeats, "Repetitions per measurement (default: the procedure's)");
+  app->add_option("--settle-s", a.settle_s, "Real cameras: seconds after rest before a frame counts (default 0.15)")
+      ->check(CLI::Range(0.0, 10.0));
 }
 
 int Run(bool axes, const CalibrateArgs& a) {
@@ -94,6 +97,7 @@ int Run(bool axes, const CalibrateArgs& a) {
   OpenCameraOptions open;
   open.seed = a.seed;
   if (!a.credentials.empty()) open.credentials_file = a.credentials;
+  if (a.settle_s) open.vapix.settle_delay_s = open.onvif.settle_delay_s = *a.settle_s;
   auto camera = OpenCamera(*plant, a.camera, open);
   if (!camera.ok()) return Fail(camera.error().message);
   std::cout << std::fixed;
