@@ -79,7 +79,7 @@ TEST_F(WatchCommandTest, KillNineMidCaptureLeavesTheHistoryConsistentAndServed) 
     ::freopen(log.c_str(), "w", stdout);
     ::freopen(log.c_str(), "a", stderr);
     ::execl(PLANTSHADOW_CLI, "plantshadow", "watch", "--scenario", "paper-line", "--every", "1m", "--count", "1000",
-            "--full-every", "2", "--sim-move", "F2:0.5:0:0@1", "--db", db.c_str(), "--out", out.c_str(), "--quiet",
+            "--full-every", "2", "--sim-move", "F2:0.5:0:0@0", "--db", db.c_str(), "--out", out.c_str(), "--quiet",
             static_cast<char*>(nullptr));
     ::_exit(127);
   }
