@@ -116,5 +116,27 @@ INSTANTIATE_TEST_SUITE_P(Protocols, CaptureThroughEmulator,
                            return param_info.param == CameraEmulatorOptions::Protocol::kVapix ? "Vapix" : "Onvif";
                          });
 
+// Every 7th request answered with HTTP 500 and the stream dropped every 20 frames:
+// the drivers' retries and reconnects carry the capture through to the same poses.
+TEST(CaptureThroughEmulatorWithFaults, RetriedFaultsDoNotChangeTheResult) {
+  const CaptureResult& direct = DirectCapture();
+  const Plant plant = PaperLine();
+  auto served = SimPtzCamera::Create(plant);
+  ASSERT_TRUE(served.ok());
+  CameraEmulatorOptions faults;
+  faults.fail_every = 7;
+  faults.drop_stream_after = 20;
+  auto emulator = Serve(**served, CameraEmulatorOptions::Protocol::kVapix, faults);
+  ::setenv(kCameraPasswordEnv, kPassword, 1);
+  auto camera = OpenCamera(plant, Uri("vapix", *emulator), FastDrivers());
+  ::unsetenv(kCameraPasswordEnv);
+  ASSERT_TRUE(camera.ok()) << camera.error().ToString();
+  auto capture = RunCapture(plant, **camera, Detector(), {});
+  ASSERT_TRUE(capture.ok()) << capture.error().ToString();
+  EXPECT_GT(emulator->stats().injected_failures, 10);
+  EXPECT_GT(emulator->stats().stream_drops, 0);
+  ExpectSamePoses(direct, *capture);
+}
+
 }  // namespace
 }  // namespace plantshadow
