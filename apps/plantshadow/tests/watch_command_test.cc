@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "plantshadow/history/history_db.h"
+#include "plantshadow/server/mqtt_test_util.h"
 #include "plantshadow/server/shadow_server.h"
 
 // Last: <resolv.h> (pulled in by httplib.h) defines the macro _res, a parameter name in Eigen.
@@ -158,6 +159,41 @@ TEST_F(WatchCommandTest, KillNineMidCaptureLeavesTheHistoryConsistentAndServed) 
   auto bad = RunCli("history show 99999 --db " + db.string(), dir_);
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find("no capture with id 99999"), std::string::npos) << bad.err;
+}
+
+// watch --mqtt against a real broker: the layout retained, F2's move as an event.
+TEST_F(WatchCommandTest, PublishesLayoutAndChangesOverMqtt) {
+  ASSERT_TRUE(fs::exists("/usr/sbin/mosquitto")) << "the Debian package mosquitto is needed (scripts/install-deps.sh)";
+  testing::Broker broker(dir_);
+  testing::Subscriber early(broker.port(), "ps/hall/#");
+  ASSERT_TRUE(early.WaitSubscribed(10.0)) << "the broker did not come up";
+  const fs::path db = dir_ / "h.sqlite";
+  auto watch = RunCli("watch --scenario paper-line --count 2 --quiet --sim-move F2:0.5:0:0@0 --db " + db.string() +
+                          " --mqtt mqtt://127.0.0.1:" + std::to_string(broker.port()) + "/ps/hall",
+                      dir_);
+  ASSERT_EQ(watch.exit_code, 0) << watch.out << watch.err;
+  // Pass 0: its layout; pass 1: the changed layout and one event (F2 moved).
+  ASSERT_TRUE(early.WaitFor(3, 10.0)) << early.messages.size();
+  auto h = HistoryDb::Open(db, HistoryDb::Mode::kReadOnly);
+  ASSERT_TRUE(h.ok());
+  const std::string newest = h->GetCapture(**h->LatestCaptureId())->layout_json;
+  {
+    std::lock_guard<std::mutex> lock(early.mutex);
+    ASSERT_EQ(early.messages.size(), 3u);
+    EXPECT_EQ(early.messages[0].topic, "ps/hall/layout");
+    EXPECT_EQ(early.messages[1].topic, "ps/hall/layout");
+    EXPECT_EQ(early.messages[1].payload, newest);
+    EXPECT_EQ(early.messages[2].topic, "ps/hall/changes");
+    const auto event = nlohmann::json::parse(early.messages[2].payload);
+    EXPECT_EQ(event["facility"], "F2");
+    EXPECT_EQ(event["change"], "moved");
+  }
+  testing::Subscriber late(broker.port(), "ps/hall/#");
+  ASSERT_TRUE(late.WaitFor(1, 10.0));
+  std::lock_guard<std::mutex> lock(late.mutex);
+  EXPECT_EQ(late.messages[0].topic, "ps/hall/layout");
+  EXPECT_TRUE(late.messages[0].retained);
+  EXPECT_EQ(late.messages[0].payload, newest);
 }
 
 TEST_F(WatchCommandTest, CorruptDatabaseIsRefusedAndLeftAlone) {

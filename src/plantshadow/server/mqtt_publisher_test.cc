@@ -18,12 +18,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "plantshadow/server/server_test_util.h"
+#include "plantshadow/server/mqtt_test_util.h"
 
 namespace plantshadow {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::Broker;
+using testing::Subscriber;
 
 TEST(MqttUri, Parse) {
   auto u = ParseMqttUri("mqtt://broker.plant:1884/plant/hall3");
@@ -37,78 +39,6 @@ TEST(MqttUri, Parse) {
   for (const char* bad : {"http://h/t", "mqtt://h", "mqtt://h/", "mqtt://h:0/t", "mqtt://h/a/#", "mqtt://:1/t", "mqtt://u:p@h/t"})
     EXPECT_FALSE(ParseMqttUri(bad).ok()) << bad;
 }
-
-class Broker {
- public:
-  explicit Broker(const fs::path& dir) {
-    port_ = testing::FreePort();
-    const fs::path conf = dir / "mosquitto.conf";
-    std::ofstream(conf) << "listener " << port_ << " 127.0.0.1\nallow_anonymous true\npersistence false\n";
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::execl("/usr/sbin/mosquitto", "mosquitto", "-c", conf.c_str(), static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
-  }
-  ~Broker() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGTERM);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  int port() const { return port_; }
-
- private:
-  int port_ = 0;
-  pid_t pid_ = -1;
-};
-
-// A subscriber with libmosquitto that collects (topic, payload, retained).
-struct Subscriber {
-  struct Message {
-    std::string topic, payload;
-    bool retained;
-  };
-  mosquitto* mosq = nullptr;
-  std::mutex mutex;
-  std::condition_variable cv;
-  std::vector<Message> messages;
-  bool subscribed = false;
-  std::string pattern;
-  Subscriber(int port, const std::string& topic_pattern) : pattern(topic_pattern) {
-    mosq = mosquitto_new(nullptr, true, this);
-    mosquitto_message_callback_set(mosq, [](mosquitto*, void* obj, const mosquitto_message* m) {
-      auto* self = static_cast<Subscriber*>(obj);
-      std::lock_guard<std::mutex> lock(self->mutex);
-      self->messages.push_back({m->topic, std::string(static_cast<const char*>(m->payload), static_cast<size_t>(m->payloadlen)), m->retain});
-      self->cv.notify_all();
-    });
-    mosquitto_subscribe_callback_set(mosq, [](mosquitto*, void* obj, int, int, const int*) {
-      auto* self = static_cast<Subscriber*>(obj);
-      std::lock_guard<std::mutex> lock(self->mutex);
-      self->subscribed = true;
-      self->cv.notify_all();
-    });
-    mosquitto_connect_callback_set(mosq, [](mosquitto* m, void* obj, int) {
-      mosquitto_subscribe(m, nullptr, static_cast<Subscriber*>(obj)->pattern.c_str(), 1);
-    });
-    EXPECT_EQ(mosquitto_connect(mosq, "127.0.0.1", port, 30), MOSQ_ERR_SUCCESS);
-    mosquitto_loop_start(mosq);
-  }
-  ~Subscriber() {
-    mosquitto_disconnect(mosq);
-    mosquitto_loop_stop(mosq, true);
-    mosquitto_destroy(mosq);
-  }
-  bool WaitFor(size_t n, double seconds) {
-    std::unique_lock<std::mutex> lock(mutex);
-    return cv.wait_for(lock, std::chrono::duration<double>(seconds), [&] { return messages.size() >= n; });
-  }
-  bool WaitSubscribed(double seconds) {
-    std::unique_lock<std::mutex> lock(mutex);
-    return cv.wait_for(lock, std::chrono::duration<double>(seconds), [&] { return subscribed; });
-  }
-};
 
 TEST(MqttPublisher, RetainedLayoutAndChangeEventsThroughARealBroker) {
   ASSERT_TRUE(fs::exists("/usr/sbin/mosquitto")) << "the Debian package mosquitto is needed (scripts/install-deps.sh)";
