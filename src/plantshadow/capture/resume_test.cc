@@ -1,5 +1,7 @@
 #include "plantshadow/capture/resume.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -74,7 +76,7 @@ TEST(ResumableCapture, AnInterruptedCaptureKeepsItsMeasurementsAndResumesToTheSa
   partial.plant_yaml = "name: x\n";
   partial.failure = message;
   partial.state = saved;
-  const auto dir = std::filesystem::temp_directory_path() / "plantshadow_resume_test";
+  const auto dir = std::filesystem::temp_directory_path() / ("plantshadow_resume_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   ASSERT_TRUE(SavePartialCapture(dir, partial).ok());
   auto loaded = LoadPartialCapture(dir);
