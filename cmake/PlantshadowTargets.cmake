@@ -10,8 +10,10 @@ set(PLANTSHADOW_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion
 function(plantshadow_apply_flags target)
   target_compile_options(${target} PRIVATE ${PLANTSHADOW_WARNINGS})
   if(PLANTSHADOW_SANITIZE)
+    # GCC 12 with -fsanitize reports false -Wmaybe-uninitialized inside <regex> and
+    # <functional>; the release build keeps the warning as an error.
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                             -fno-sanitize-recover=undefined)
+                                             -fno-sanitize-recover=undefined -Wno-maybe-uninitialized)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
 endfunction()
