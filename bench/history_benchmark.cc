@@ -4,7 +4,8 @@
 //   1. moved/rotated: paper-line on the virtual camera, facility F2 moved 0.5 m
 //      and F4 rotated 10 deg between a full capture and the verification pass
 //      after it, over --seeds seeds (default 20): both found, nothing else
-//      (no false change), and the focused pass after it finds no change.
+//      (no false change), and the focused pass after it finds no change;
+//      F3 moved 2 m is found by the local search, moved 3 m makes the pass a full capture.
 //   2. verification cost: learning-factory, a full capture then a verification
 //      pass (nothing moved): the pass's camera time / the full capture's
 //      (floor <= 25 %), and no change reported.
@@ -70,7 +71,7 @@ int main(int argc, char** argv) {
   // 1. Moved and rotated.
   const Plant line = LoadScenario("paper-line").value();
   const std::string line_yaml = ScenarioYaml("paper-line").value();
-  int found_both = 0, false_changes = 0, focused_false = 0, bumped = 0;
+  int found_both = 0, false_changes = 0, focused_false = 0, bumped = 0, local_searches = 0;
   double wall_full = 0, wall_verify = 0, wall_focused = 0, max_move_err = 0, max_turn_err = 0;
   for (int s = 0; s < seeds; ++s) {
     const unsigned seed = 1000u + static_cast<unsigned>(s);
@@ -91,6 +92,8 @@ int main(int argc, char** argv) {
       continue;
     }
     const ChangeReport& c = *verify->changes;
+    local_searches += verify->local_search_views > 0 ? 1 : 0;
+    if (verify->kind != "verification") std::fprintf(stderr, "seed %u: fell back to a full capture: %s\n", seed, verify->reason.c_str());
     const FacilityChange* f2 = c.Find("F2");
     const FacilityChange* f4 = c.Find("F4");
     const bool both = f2 && f2->moved && !f2->rotated && f4 && f4->rotated && !f4->moved;
@@ -103,13 +106,43 @@ int main(int argc, char** argv) {
     if (focused->changes) focused_false += focused->changes->ChangedCount();
     if (!both) std::fprintf(stderr, "seed %u:\n%s", seed, ChangeReportTable(c).c_str());
   }
-  std::printf("moved 0.5 m + rotated 10 deg, %d seeds: both found %d, false changes %d, landmarks flagged %d, "
+  std::printf("moved 0.5 m + rotated 10 deg, %d seeds: both found %d (local search used in %d), false changes %d, landmarks flagged %d, "
               "false changes in the focused pass after %d\n",
-              seeds, found_both, false_changes, bumped, focused_false);
+              seeds, found_both, local_searches, false_changes, bumped, focused_false);
   std::printf("  |move - 0.5 m| max %.1f mm, |turn - 10 deg| max %.3f deg; computer time per pass: full %.2f s, "
               "verification %.2f s, focused %.2f s\n",
               1e3 * max_move_err, max_turn_err, wall_full / seeds, wall_verify / seeds, wall_focused / seeds);
   if (found_both != seeds || false_changes != 0 || focused_false != 0) ok = false;
+
+  // 1b. A facility moved 2 m (toward the camera): not where it was nor nearby; the pass falls back to a full capture.
+  {
+    Loop far = MakeLoop(line, line_yaml, *detector, 77u, {{"F3", 2.0, 0.0, 0.0, 0}}, "far");
+    auto a = far.loop->RunPass();
+    auto b = far.loop->RunPass();
+    fs::remove_all(far.dir);
+    const bool found = a.ok() && b.ok() && b->changes && b->changes->ChangedCount() == 1 && b->changes->Find("F3") &&
+                       b->changes->Find("F3")->moved;
+    std::printf("moved 2 m: pass kind %s (%s), local search views %d, F3 found moved %s, changed %d\n",
+                b.ok() ? b->kind.c_str() : "failed", b.ok() && b->fell_back_to_full ? b->reason.c_str() : "no fallback",
+                b.ok() ? b->local_search_views : -1, found ? "yes" : "NO",
+                b.ok() && b->changes ? b->changes->ChangedCount() : -1);
+    if (!found && b.ok() && b->changes) std::printf("%s", ChangeReportTable(*b->changes).c_str());
+    if (!found) ok = false;
+  }
+
+  // 1c. Moved 3 m away from the camera: the local search does not find it; the pass
+  // must fall back to a full capture (whatever that capture then finds).
+  {
+    Loop far = MakeLoop(line, line_yaml, *detector, 78u, {{"F3", -3.0, 0.0, 0.0, 0}}, "farther");
+    auto a = far.loop->RunPass();
+    auto b = far.loop->RunPass();
+    fs::remove_all(far.dir);
+    const bool fell_back = a.ok() && b.ok() && b->kind == "full" && b->fell_back_to_full;
+    const FacilityChange* f3 = b.ok() && b->changes ? b->changes->Find("F3") : nullptr;
+    std::printf("moved 3 m: fell back to a full capture %s (%s); F3 then %s\n", fell_back ? "yes" : "NO",
+                b.ok() ? b->reason.c_str() : "pass failed", f3 ? ToString(f3->kind) : "-");
+    if (!fell_back) ok = false;
+  }
 
   // 2. Verification cost on learning-factory.
   const Plant lf = LoadScenario("learning-factory").value();

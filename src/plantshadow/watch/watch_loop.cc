@@ -113,6 +113,7 @@ Result<PassReport> WatchLoop::RunPass() {
     auto vr = RunVerificationPass(ctx, last_fine_, to_verify, known_tags_, scan, options_.verification);
     if (!vr.ok()) return vr.error();
     report.verified_tags = static_cast<int>(to_verify.size());
+    report.local_search_views = vr->local_search_views;
     if (vr->needs_full_scan) {
       report.fell_back_to_full = true;
       report.reason = vr->reason;

@@ -62,6 +62,7 @@ struct PassReport {
   bool fell_back_to_full = false;
   std::string reason;           // why it fell back
   int verified_tags = 0;
+  int local_search_views = 0;   // views of the verification pass's local search
   std::optional<ChangeReport> changes;  // nullopt: nothing to compare with
   bool exports_written = false;
   std::string layout_json;
