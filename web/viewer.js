@@ -6,6 +6,7 @@
 const SVG = 'http://www.w3.org/2000/svg';
 const SIGMA_SCALE = 20;  // uncertainty ellipses are drawn 3 sigma x this, to be visible
 let captures = [];       // newest first, as the API lists them
+let generation = 0;      // only the newest render() draws (the slider can outrun the fetches)
 
 async function getJson(url) {
   const res = await fetch(url);
@@ -37,14 +38,17 @@ function status(text, ready) {
 }
 
 async function render() {
+  const mine = ++generation;
   const index = Number(document.getElementById('history').value);
   const capture = captures[captures.length - 1 - index];  // slider: oldest left, newest right
   if (!capture) { status('no capture in the history yet', true); return; }
+  status(`loading capture #${capture.id}…`, false);
   document.getElementById('capture-label').textContent = `#${capture.id} ${capture.captured_at} (${capture.kind})`;
   const plan = await getJson(`/api/captures/${capture.id}/plan`);
   const since = document.getElementById('since').value;
   let changes = null;
   if (since && Number(since) !== capture.id) changes = await getJson(`/api/changes?since=${since}&until=${capture.id}`);
+  if (mine !== generation) return;
   const changeOf = {};
   if (changes) for (const f of changes.facilities) changeOf[f.id] = f;
   const showSigma = document.getElementById('show-sigma').checked;

@@ -98,8 +98,9 @@ try {
 
   // History slider to the oldest capture: compared with itself, nothing is highlighted.
   await page.$eval('#history', (s) => { s.value = s.min; s.dispatchEvent(new Event('input')); });
-  await page.waitForFunction((id) => document.getElementById('status').textContent.includes(`#${id}`) &&
-                                     document.getElementById('status').dataset.ready === 'true', oldest);
+  await page.waitForFunction((id) => document.getElementById('status').dataset.ready === 'true' &&
+                                     document.getElementById('status').textContent.startsWith(`capture #${id}:`),
+                             oldest, { timeout: 20000 });
   const label = await page.textContent('#capture-label');
   check(label.startsWith(`#${oldest}`), `the slider shows capture #${oldest} ("${label}")`);
   const after = await page.$$eval('#plan g.facility.changed', (gs) => gs.length);
