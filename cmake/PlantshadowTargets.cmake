@@ -14,6 +14,11 @@ function(plantshadow_apply_flags target)
     # <functional>; the release build keeps the warning as an error.
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
                                              -fno-sanitize-recover=undefined -Wno-maybe-uninitialized)
+    # Eigen switches to its own aligned malloc under ASan, but Debian's libceres.a
+    # was built without it; both instantiate the same templates, so memory from
+    # one would be freed by the other. glibc's malloc is 16-byte aligned, all
+    # that Eigen needs without AVX, so keep Eigen on plain malloc everywhere.
+    target_compile_definitions(${target} PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
 endfunction()
