@@ -3,8 +3,6 @@
 #include <chrono>
 #include <ctime>
 
-#include "plantshadow/core/atomic_file.h"
-#include "plantshadow/core/log.h"
 #include "plantshadow/export/exporter.h"
 #include "plantshadow/survey/plan_svg.h"
 #include "plantshadow/survey/report.h"

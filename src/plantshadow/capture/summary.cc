@@ -39,7 +39,7 @@ std::string CaptureSummary(const Plant& plant, const CaptureResult& capture) {
     }
     std::snprintf(line, sizeof line, "%-16.16s %8.3f  %8.3f  %9.2f  %13.1f  %15.2f", f.id.c_str(),
                   f.plant_from_facility.position.x(), f.plant_from_facility.position.y(),
-                  RadToDeg(f.plant_from_facility.yaw), std::sqrt(f.covariance(0, 0) + f.covariance(1, 1)) * 1e3,
+                  RadToDeg(f.plant_from_facility.yaw), f.SigmaXy() * 1e3,
                   RadToDeg(f.SigmaYaw()));
     out << line;
     if (acc) {

@@ -99,7 +99,7 @@ std::string PlanSvg(const Plant& plant, const Shadow& shadow, const PlanSvgOptio
         << p.Y(c.y()) << ")\" style=\"fill:none;stroke:#d62728;stroke-width:1.2\"/>\n";
     out << "<text x=\"" << p.X(c.x()) + 4 << "\" y=\"" << p.Y(c.y()) - 4 << "\" font-size=\"11\">" << Escape(f.id)
         << "<title>" << Escape(f.name) << ": x " << c.x() << " m, y " << c.y() << " m, yaw "
-        << RadToDeg(r->plant_from_facility.yaw) << " deg, sigma_xy " << std::sqrt(r->covariance(0, 0) + r->covariance(1, 1)) * 1e3
+        << RadToDeg(r->plant_from_facility.yaw) << " deg, sigma_xy " << r->SigmaXy() * 1e3
         << " mm</title></text>\n";
   }
   for (const Landmark& l : plant.landmarks) {

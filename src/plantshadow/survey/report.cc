@@ -9,13 +9,8 @@
 #include "plantshadow/core/units.h"
 
 namespace plantshadow {
-namespace {
 
 using nlohmann::json;
-
-double SigmaXy(const FacilityResult& f) { return std::sqrt(f.covariance(0, 0) + f.covariance(1, 1)); }
-
-}  // namespace
 
 std::optional<Accuracy> CompareWithTruth(const Shadow& shadow, const std::optional<SimulationSpec>& truth) {
   if (!truth) return std::nullopt;
@@ -35,7 +30,7 @@ std::optional<Accuracy> CompareWithTruth(const Shadow& shadow, const std::option
     acc.max_abs_yaw_error = std::max(acc.max_abs_yaw_error, std::abs(e.yaw_error));
     sum_xy2 += e.xy_error * e.xy_error;
     sum_yaw2 += e.yaw_error * e.yaw_error;
-    sum_sigma += SigmaXy(f);
+    sum_sigma += f.SigmaXy();
     acc.facilities.push_back(e);
   }
   if (acc.facilities.empty()) return std::nullopt;
@@ -103,7 +98,7 @@ std::string ReportJson(const Plant& plant, const Observations& obs, const Shadow
       jf["yaw_deg"] = RadToDeg(f.plant_from_facility.yaw);
       jf["sigma_x_mm"] = f.SigmaX() * 1e3;
       jf["sigma_y_mm"] = f.SigmaY() * 1e3;
-      jf["sigma_xy_mm"] = SigmaXy(f) * 1e3;
+      jf["sigma_xy_mm"] = f.SigmaXy() * 1e3;
       jf["sigma_yaw_deg"] = RadToDeg(f.SigmaYaw());
       jf["observations"] = f.observations;
       if (acc) {

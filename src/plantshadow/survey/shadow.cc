@@ -31,6 +31,7 @@ PlanarPose ReadPose(JsonReader& r, const json& obj, const std::string& path, con
 double FacilityResult::SigmaX() const { return std::sqrt(covariance(0, 0)); }
 double FacilityResult::SigmaY() const { return std::sqrt(covariance(1, 1)); }
 double FacilityResult::SigmaYaw() const { return std::sqrt(covariance(2, 2)); }
+double FacilityResult::SigmaXy() const { return std::sqrt(covariance(0, 0) + covariance(1, 1)); }
 
 const FacilityResult* Shadow::FindFacility(const std::string& id) const {
   for (const auto& f : facilities)

@@ -34,6 +34,8 @@ struct FacilityResult {
   double SigmaX() const;
   double SigmaY() const;
   double SigmaYaw() const;
+  // sqrt(σx² + σy²): the RMS of the radial XY error.
+  double SigmaXy() const;
 };
 
 struct LandmarkResult {
