@@ -1,5 +1,6 @@
 #include "plantshadow/camera/onvif/onvif_camera.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,11 +9,16 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "plantshadow/camera/onvif/ws_security.h"
+#include "plantshadow/core/log.h"
 
 namespace plantshadow {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+
+bool SamePosition(const PtzPosition& a, const PtzPosition& b) {
+  return std::abs(a.pan - b.pan) < 1e-9 && std::abs(a.tilt - b.tilt) < 1e-9 && std::abs(a.zoom - b.zoom) < 1e-6;
+}
 
 double UnixNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -39,10 +45,12 @@ double MapRange(double v, double a0, double a1, double b0, double b1) {
 
 Status OnvifOptions::Check() const {
   PS_RETURN_IF_ERROR(http.Check());
-  if (!(poll_interval_s > 0) || !(settle_delay_s >= 0) || !(limits.max_pan > limits.min_pan) ||
-      !(limits.max_tilt > limits.min_tilt) || !(limits.max_zoom >= limits.min_zoom)) {
+  if (!(poll_interval_s > 0) || !(settle_delay_s >= 0) || !(position_tolerance_deg > 0) || stall_polls < 2 ||
+      !(limits.max_pan > limits.min_pan) || !(limits.max_tilt > limits.min_tilt) ||
+      !(limits.max_zoom >= limits.min_zoom)) {
     return MakeError(ErrorCode::kInvalidArgument,
-                     "OnvifOptions: poll_interval_s > 0, settle_delay_s >= 0 and ordered limits are required");
+                     "OnvifOptions: poll_interval_s > 0, settle_delay_s >= 0, position_tolerance_deg > 0, "
+                     "stall_polls >= 2 and ordered limits are required");
   }
   return Status::Ok();
 }
@@ -212,6 +220,7 @@ Status OnvifCamera::MoveAbsolute(const PtzPosition& target, double speed) {
       "\"/></tptz:Speed></tptz:AbsoluteMove>";
   auto doc = Call("AbsoluteMove", ptz_url_, body);
   if (!doc.ok()) return doc.error();
+  target_ = target;
   rest_position_.reset();
   return Status::Ok();
 }
@@ -239,6 +248,8 @@ Status OnvifCamera::WaitUntilIdle(double timeout_s) {
   PS_CHECK(connected_, "OnvifCamera::Connect() must succeed first");
   const double start = clock_.Now();
   std::string last = "no reply";
+  std::optional<PtzPosition> previous;
+  int unchanged = 0;  // consecutive IDLE readings equal to the one before
   for (;;) {
     auto doc = Call("GetStatus", ptz_url_,
                     "<tptz:GetStatus><tptz:ProfileToken>" + XmlEscape(profile_token_) +
@@ -247,9 +258,31 @@ Status OnvifCamera::WaitUntilIdle(double timeout_s) {
     auto status = ParsePtzStatus(**doc);
     if (!status.ok()) return status.error().WithContext("camera " + name_);
     last = status->move_status;
-    if (status->idle) {
-      auto p = StatusToPosition(*status);
-      if (!p.ok()) return p.error();
+    auto p = StatusToPosition(*status);
+    if (!p.ok()) return p.error();
+    if (!status->idle) {
+      unchanged = 0;
+    } else if (previous && SamePosition(*previous, *p)) {
+      ++unchanged;
+    } else {
+      unchanged = 0;
+    }
+    previous = *p;
+    bool at_target = false;
+    if (target_) {
+      const double tol = options_.position_tolerance_deg;
+      const double lo = std::min(options_.limits.min_zoom, options_.limits.max_zoom);
+      const double hi = std::max(options_.limits.min_zoom, options_.limits.max_zoom);
+      at_target = std::abs(std::remainder(p->pan - target_->pan, 2 * std::numbers::pi)) / kDeg <= tol &&
+                  std::abs(p->tilt - target_->tilt) / kDeg <= tol &&
+                  std::abs(p->zoom - std::clamp(target_->zoom, lo, hi)) <= 1.0;
+    }
+    if (status->idle && (!target_ || at_target || unchanged + 1 >= options_.stall_polls)) {
+      if (target_ && !at_target) {
+        char buf[128];
+        std::snprintf(buf, sizeof(buf), "pan=%.4f tilt=%.4f zoom=%.0f", p->pan / kDeg, p->tilt / kDeg, p->zoom);
+        LogWarning("camera " + name_ + ": stopped at " + buf + " short of the target");
+      }
       rest_position_ = *p;
       if (options_.settle_delay_s > 0) clock_.SleepFor(options_.settle_delay_s);
       return Status::Ok();

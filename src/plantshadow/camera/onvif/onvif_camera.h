@@ -16,8 +16,13 @@
 //   Zoom: PositionGenericSpace [0, 1] (or the offered XRange) linearly onto
 //   [limits.min_zoom, limits.max_zoom] steps. Speed: GenericSpeedSpace x = y = f.
 // - WaitUntilIdle(): GetStatus every poll_interval_s until MoveStatus PanTilt and
-//   Zoom are IDLE, then settle_delay_s; GrabFrame(): an HTTP snapshot from the
-//   snapshot URI requested after that (so never during the move).
+//   Zoom are IDLE AND the position shows the camera stopped: at the target (pan,
+//   tilt within position_tolerance_deg, pan wrapped, zoom within 1 step), or
+//   unchanged over stall_polls IDLE readings (a target the camera clamped; logged).
+//   IDLE alone is not enough: MoveStatus is optional (a missing one reads IDLE)
+//   and cameras may answer IDLE before a just-commanded move has begun. Then
+//   settle_delay_s; GrabFrame(): an HTTP snapshot from the snapshot URI requested
+//   after that (so never of the camera before or during the move).
 // - Describe(): "onvif://USER@HOST:PORT/PATH".
 #pragma once
 
@@ -34,6 +39,8 @@ struct OnvifOptions {
   HttpOptions http;
   double poll_interval_s = 0.05;
   double settle_delay_s = 0.15;
+  double position_tolerance_deg = 0.02;
+  int stall_polls = 10;
   bool prefer_spherical_degrees = true;
   bool use_ws_security = true;
   std::string profile_token;  // empty: the first profile with PTZ
@@ -78,6 +85,7 @@ class OnvifCamera final : public PtzCamera {
   bool spherical_ = false;
   OnvifRange zoom_range_{0, 1};
   bool connected_ = false;
+  std::optional<PtzPosition> target_;
   std::optional<PtzPosition> rest_position_;
 };
 

@@ -32,11 +32,10 @@ std::string HostPort(const std::string& host, int port) {
 
 Status VapixOptions::Check() const {
   PS_RETURN_IF_ERROR(http.Check());
-  if (!(poll_interval_s > 0) || !(position_tolerance_deg > 0) || stall_polls < 2 || !(settle_delay_s >= 0) ||
-      !(stream_wait_s >= 0)) {
+  if (!(poll_interval_s > 0) || !(position_tolerance_deg > 0) || stall_polls < 2 || !(settle_delay_s >= 0)) {
     return MakeError(ErrorCode::kInvalidArgument,
-                     "VapixOptions: poll_interval_s > 0, position_tolerance_deg > 0, stall_polls >= 2, "
-                     "settle_delay_s >= 0 and stream_wait_s >= 0 are required");
+                     "VapixOptions: poll_interval_s > 0, position_tolerance_deg > 0, stall_polls >= 2 and "
+                     "settle_delay_s >= 0 are required");
   }
   return Status::Ok();
 }
@@ -153,6 +152,11 @@ Result<Frame> VapixCamera::Decode(const std::string& jpeg, const std::string& st
   return frame;
 }
 
+std::optional<MjpegFrameBytes> VapixCamera::NewestStreamFrame() const {
+  if (!reader_) return std::nullopt;
+  return reader_->Newest();
+}
+
 Result<Frame> VapixCamera::GrabFrame() {
   PtzPosition position;
   if (rest_position_) {
@@ -163,21 +167,9 @@ Result<Frame> VapixCamera::GrabFrame() {
     position = *p;
     rest_time_ = clock_.Now();
   }
-  if (reader_) {
-    auto bytes = reader_->WaitNewer(rest_time_, options_.stream_wait_s);
-    if (bytes) {
-      auto frame = Decode(bytes->jpeg, "MJPEG stream");
-      if (frame.ok()) {
-        frame->timestamp = bytes->arrival;
-        frame->position = position;
-        ++stream_frames_;
-        return frame;
-      }
-      LogWarning(frame.error().message + "; using a snapshot");
-    } else {
-      LogDebug("camera " + name_ + ": no stream frame after rest (" + reader_->last_error() + "); using a snapshot");
-    }
-  }
+  // The request leaves after t_rest: the camera cannot answer it with an image
+  // taken before it was seen at rest (GrabFrame contract).
+  if (const double early = rest_time_ - clock_.Now(); early > 0) clock_.SleepFor(early);
   const double requested = clock_.Now();
   auto reply = http_.Get("jpg/image.cgi snapshot", "/axis-cgi/jpg/image.cgi");
   if (!reply.ok()) return reply.error();

@@ -10,13 +10,20 @@
 //   camera clamped; logged). Rest time t_rest = the arrival of the first of the two
 //   agreeing readings at the target (of the last reading for a stall) +
 //   settle_delay_s (vibration, exposure pipeline). kTimeout after timeout_s.
-// - GrabFrame(): the newest MJPEG part that ARRIVED at or after t_rest (arrival
-//   later than exposure start, so the rule is conservative only with
-//   settle_delay_s >= the camera's frame latency; a real camera needs about
-//   0.1-0.2 s, the emulator 0). If none arrives within stream_wait_s, or the stream
-//   is down or disabled, a jpg/image.cgi snapshot requested after t_rest is used.
-//   The frame's position is the reading that ended WaitUntilIdle (or a fresh
-//   query when no wait preceded).
+// - GrabFrame(): a jpg/image.cgi snapshot requested at or after t_rest (waiting
+//   until then), so the camera is asked for the image only after it has been
+//   seen at rest (plus settle_delay_s for the camera's exposure pipeline; a real
+//   camera needs about 0.1-0.2 s, the emulator 0). The frame's position is the
+//   reading that ended WaitUntilIdle (or a fresh query when no wait preceded).
+//   Never a part of the MJPEG stream: VAPIX ties no stream part to a position
+//   reading (query=position has no timestamp, a part carries at most the camera's
+//   own clock), and a part's ARRIVAL says nothing about when it was exposed: parts
+//   queue in the camera's and our socket buffers behind a slow reader (tens of
+//   1080p frames), so a part arriving after the rest reading can show the camera
+//   before or during the move. A request sent after the rest reading cannot be
+//   answered with an image from before it.
+// - use_stream: the background MJPEG reader runs (NewestStreamFrame(), for live
+//   views); it is never used for measurements.
 // - clock() is a WallClock; Describe() is "vapix://USER@HOST:PORT".
 #pragma once
 
@@ -36,9 +43,8 @@ struct VapixOptions {
   double position_tolerance_deg = 0.02;
   int stall_polls = 10;
   double settle_delay_s = 0.15;
-  bool use_stream = true;
+  bool use_stream = false;         // the MJPEG reader for live views (see GrabFrame)
   std::string stream_resolution;  // e.g. "1920x1080"; empty: the camera's default
-  double stream_wait_s = 1.0;
   bool decode_grey = true;        // detection needs grey; decoding only the luma is faster
   PtzLimits limit_defaults;       // speeds (not in query=limits)
   Status Check() const;
@@ -61,8 +67,9 @@ class VapixCamera final : public PtzCamera {
   Clock& clock() override { return clock_; }
   std::string Describe() const override { return name_; }
 
-  // Frames taken from the stream / from snapshots so far (tests, benchmarks).
-  long stream_frames() const { return stream_frames_; }
+  // The newest MJPEG part (use_stream), for live views: not tied to any position.
+  std::optional<MjpegFrameBytes> NewestStreamFrame() const;
+  // Frames taken by GrabFrame so far (tests, benchmarks).
   long snapshot_frames() const { return snapshot_frames_; }
 
  private:
@@ -75,7 +82,6 @@ class VapixCamera final : public PtzCamera {
   std::optional<PtzPosition> target_;
   std::optional<PtzPosition> rest_position_;
   double rest_time_ = 0;
-  long stream_frames_ = 0;
   long snapshot_frames_ = 0;
 };
 

@@ -52,10 +52,10 @@ bool ParseDouble(const std::string& text, double* out) {
 }  // namespace
 
 Status CameraEmulatorOptions::Check() const {
-  if (port < 0 || port > 65535 || !(time_scale >= 0) || !(latency_ms >= 0) || drop_stream_after < 0 ||
+  if (port < 0 || port > 65535 || !(time_scale >= 0) || !(latency_ms >= 0) || !(stream_delay_ms >= 0) || drop_stream_after < 0 ||
       fail_every < 0 || !(stream_fps > 0) || jpeg_quality < 1 || jpeg_quality > 100 || host.empty()) {
     return MakeError(ErrorCode::kInvalidArgument,
-                     "camera emulator options: port 0..65535, time_scale >= 0, latency_ms >= 0, "
+                     "camera emulator options: port 0..65535, time_scale >= 0, latency_ms >= 0, stream_delay_ms >= 0, "
                      "drop_stream_after >= 0, fail_every >= 0, stream_fps > 0, jpeg_quality 1..100 and a host");
   }
   if (!user.empty() && password.empty()) {
@@ -170,17 +170,6 @@ class CameraEmulator::Impl {
     Advance(now);
     return {frame_generation_, jpeg_pending_.empty() ? std::numeric_limits<double>::infinity() : move_end_ - now};
   }
-  // The first position reading that shows a move's end makes the stream send the
-  // frame again at once: a driver accepts only frames that arrive after it has seen
-  // the camera at rest, and the frame pushed at the move's end may have come before.
-  void PushFrameAfterRestReading() {
-    if (!options_.push_frame_at_rest || Moving(wall_.Now())) return;
-    const long moves = moves_.load();
-    if (rest_push_move_.exchange(moves) == moves) return;
-    ++push_requests_;
-    WakeStreams();
-  }
-  std::atomic<long> rest_push_move_{0}, push_requests_{0};
   // Lets waiting stream connections see a new move (taking the lock orders the
   // notification after any waiter's check).
   void WakeStreams() {
@@ -271,7 +260,6 @@ void CameraEmulator::Impl::HandlePtzCgi(const httplib::Request& req, httplib::Re
     const std::string q = req.get_param_value("query");
     if (q == "position") {
       const PtzPosition p = Position();
-      PushFrameAfterRestReading();
       res.set_content("pan=" + Fmt("%.4f", p.pan / kDeg) + "\ntilt=" + Fmt("%.4f", p.tilt / kDeg) +
                           "\nzoom=" + Fmt("%.0f", p.zoom) + "\niris=5000\nfocus=5000\nautofocus=on\n",
                       "text/plain");
@@ -331,11 +319,10 @@ void CameraEmulator::Impl::HandleSnapshot(const httplib::Request&, httplib::Resp
 void CameraEmulator::Impl::HandleStream(const httplib::Request&, httplib::Response& res) {
   auto frames = std::make_shared<int>(0);
   auto sent_generation = std::make_shared<long>(-1);
-  auto seen_pushes = std::make_shared<long>(push_requests_.load());
   const double period = 1.0 / options_.stream_fps;
   res.set_chunked_content_provider(
       std::string("multipart/x-mixed-replace; boundary=") + kBoundary,
-      [this, frames, sent_generation, seen_pushes, period](std::size_t, httplib::DataSink& sink) {
+      [this, frames, sent_generation, period](std::size_t, httplib::DataSink& sink) {
         {
           std::unique_lock<std::mutex> lock(stream_mutex_);
           if (*frames > 0) {
@@ -347,7 +334,7 @@ void CameraEmulator::Impl::HandleStream(const httplib::Request&, httplib::Respon
               std::chrono::duration<double> wait = deadline - now;
               if (options_.push_frame_at_rest) {
                 const auto [generation, due_s] = FrameState();
-                if (generation != *sent_generation || push_requests_.load() != *seen_pushes) break;
+                if (generation != *sent_generation) break;
                 if (due_s < wait.count()) wait = std::chrono::duration<double>(std::max(0.0, due_s));
               }
               stream_cv_.wait_for(lock, wait);
@@ -359,9 +346,15 @@ void CameraEmulator::Impl::HandleStream(const httplib::Request&, httplib::Respon
           ++stream_drops_;
           return false;  // drops the connection without the closing chunk
         }
-        *seen_pushes = push_requests_.load();
         const auto [jpeg, generation] = JpegAndGeneration();
         *sent_generation = generation;
+        if (options_.stream_delay_ms > 0) {
+          // The frame was taken now; it leaves the camera stream_delay_ms later.
+          std::unique_lock<std::mutex> lock(stream_mutex_);
+          stream_cv_.wait_for(lock, std::chrono::duration<double, std::milli>(options_.stream_delay_ms),
+                              [this] { return stopping_; });
+          if (stopping_) return false;
+        }
         const std::string head = std::string("--") + kBoundary + "\r\nContent-Type: image/jpeg\r\nContent-Length: " +
                                  std::to_string(jpeg.size()) + "\r\n\r\n";
         if (!sink.write(head.data(), head.size()) || !sink.write(jpeg.data(), jpeg.size()) ||
@@ -617,7 +610,6 @@ std::string CameraEmulator::Impl::SoapAction(const std::string& action, pugi::xm
   if (action == "GetStatus") {
     const PtzPosition p = Position();
     const bool moving = Moving(wall_.Now());
-    PushFrameAfterRestReading();
     bool spherical = false;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -637,8 +629,11 @@ std::string CameraEmulator::Impl::SoapAction(const std::string& action, pugi::xm
                     "\" y=\"" + Fmt("%.8f", y) + "\" space=\"" +
                     (spherical ? kPanTiltSphericalDegrees : kPanTiltGenericSpace) + "\"/><tt:Zoom x=\"" +
                     Fmt("%.8f", z) + "\" space=\"" + kZoomGenericSpace +
-                    "\"/></tt:Position><tt:MoveStatus><tt:PanTilt>" + state + "</tt:PanTilt><tt:Zoom>" + state +
-                    "</tt:Zoom></tt:MoveStatus>" + UtcDateTimeXml("UtcTime") +
+                    "\"/></tt:Position>" +
+                    (options_.onvif_move_status ? std::string("<tt:MoveStatus><tt:PanTilt>") + state +
+                                                      "</tt:PanTilt><tt:Zoom>" + state + "</tt:Zoom></tt:MoveStatus>"
+                                                : std::string()) +
+                    UtcDateTimeXml("UtcTime") +
                     "</tptz:PTZStatus></tptz:GetStatusResponse>");
   }
   if (action == "Stop") {

@@ -31,7 +31,9 @@
 //   GetStatus reports in the space of the last AbsoluteMove.
 // - Stream timing: stream_fps, and with push_frame_at_rest a move's new frame is
 //   pushed the moment the move's playback ends.
-// - Faults: latency_ms before every reply; drop_stream_after N closes each stream
+// - Faults: latency_ms before every reply; stream_delay_ms between taking a
+//   stream frame and writing it (an encoder and network pipeline, or a client
+//   reading the stream late: parts arrive after newer positions were answered); drop_stream_after N closes each stream
 //   connection after N frames; fail_every N answers every Nth request (stream
 //   excluded) with HTTP 500.
 // Not emulated: ONVIF nonce replay checks and Created freshness, event service,
@@ -53,6 +55,7 @@ struct CameraEmulatorOptions {
   int port = 0;
   double time_scale = 1.0;  // wall seconds per camera second of a move (0: instantaneous)
   double latency_ms = 0;
+  double stream_delay_ms = 0;  // each MJPEG part is written this long after it was taken
   int drop_stream_after = 0;  // 0: never
   int fail_every = 0;         // 0: never
   std::string user;           // empty: no authentication
@@ -64,6 +67,9 @@ struct CameraEmulatorOptions {
   // per-move time). Between moves the stream keeps stream_fps.
   bool push_frame_at_rest = true;
   int jpeg_quality = 95;
+  // ONVIF GetStatus carries MoveStatus (optional in ONVIF: without it a client
+  // cannot tell a moving camera from a stopped one but by its position).
+  bool onvif_move_status = true;
   Status Check() const;
 };
 

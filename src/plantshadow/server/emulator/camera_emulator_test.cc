@@ -42,7 +42,7 @@ VapixOptions FastVapix() {
   VapixOptions o;
   o.poll_interval_s = 0.002;
   o.settle_delay_s = 0.0;
-  o.stream_wait_s = 0.5;
+  o.use_stream = true;  // the live-view reader runs beside the measurements
   o.http.timeout_s = 3;
   o.http.backoff_initial_s = 0.01;
   return o;
@@ -112,7 +112,8 @@ TEST(CameraEmulatorTest, VapixDriverSeesWhatTheSimSees) {
   EXPECT_TRUE(limits->endless_pan);
   EXPECT_NEAR(limits->min_tilt, -std::numbers::pi / 2, 1e-9);
   ExpectSameAsDirect(camera, *direct, plant);
-  EXPECT_GT(camera.stream_frames(), 0);
+  EXPECT_EQ(camera.snapshot_frames(), static_cast<long>(Targets(plant).size()));
+  EXPECT_TRUE(camera.NewestStreamFrame().has_value()) << "the MJPEG reader received the stream";
   EXPECT_NEAR(emulator->stats().camera_time_s, served->clock().Now(), 1e-9);
   EXPECT_EQ(camera.Describe().find(kPassword), std::string::npos);
 }
@@ -133,6 +134,23 @@ TEST(CameraEmulatorTest, OnvifDriverSeesWhatTheSimSees) {
     EXPECT_EQ(camera.profile_token(), "profile_1");
     ExpectSameAsDirect(camera, *direct, plant);
   }
+}
+
+// MoveStatus is optional in ONVIF: a camera without it reads IDLE at once, also
+// during a move. The driver must wait for the position to show the camera stopped,
+// or its snapshot shows the camera before the move.
+TEST(CameraEmulatorTest, OnvifDriverWithoutMoveStatusWaitsForThePosition) {
+  const Plant plant = TestPlant();
+  auto served = MakeSim();
+  auto direct = MakeSim();
+  ASSERT_TRUE(direct->GrabFrame().ok());  // as the emulator does at start
+  CameraEmulatorOptions options;
+  options.onvif_move_status = false;
+  auto emulator = StartEmulator(*served, CameraEmulatorOptions::Protocol::kOnvif, options);
+  OnvifCamera camera("127.0.0.1", emulator->port(), "/onvif/device_service", kUser, kPassword, FastOnvif());
+  const Status connected = camera.Connect();
+  ASSERT_TRUE(connected.ok()) << connected.error().ToString();
+  ExpectSameAsDirect(camera, *direct, plant);
 }
 
 TEST(CameraEmulatorTest, WrongPasswordIsAClearAuthErrorNotAHang) {

@@ -117,7 +117,8 @@ INSTANTIATE_TEST_SUITE_P(Protocols, CaptureThroughEmulator,
                          });
 
 // Every 7th request answered with HTTP 500 and the stream dropped every 20 frames:
-// the drivers' retries and reconnects carry the capture through to the same poses.
+// the drivers' retries and the stream reader's reconnects carry the capture through
+// to the same poses.
 TEST(CaptureThroughEmulatorWithFaults, RetriedFaultsDoNotChangeTheResult) {
   const CaptureResult& direct = DirectCapture();
   const Plant plant = PaperLine();
@@ -127,14 +128,43 @@ TEST(CaptureThroughEmulatorWithFaults, RetriedFaultsDoNotChangeTheResult) {
   faults.fail_every = 7;
   faults.drop_stream_after = 20;
   auto emulator = Serve(**served, CameraEmulatorOptions::Protocol::kVapix, faults);
+  OpenCameraOptions drivers = FastDrivers();
+  drivers.vapix.use_stream = true;  // the live-view reader runs and is dropped too
   ::setenv(kCameraPasswordEnv, kPassword, 1);
-  auto camera = OpenCamera(plant, Uri("vapix", *emulator), FastDrivers());
+  auto camera = OpenCamera(plant, Uri("vapix", *emulator), drivers);
   ::unsetenv(kCameraPasswordEnv);
   ASSERT_TRUE(camera.ok()) << camera.error().ToString();
   auto capture = RunCapture(plant, **camera, Detector(), {});
   ASSERT_TRUE(capture.ok()) << capture.error().ToString();
   EXPECT_GT(emulator->stats().injected_failures, 10);
   EXPECT_GT(emulator->stats().stream_drops, 0);
+  ExpectSamePoses(direct, *capture);
+}
+
+// A camera whose stream lags (each MJPEG part leaves the camera 80 ms after it was
+// taken: an encoder and network pipeline, or a client reading the stream late, as
+// on a busy machine or network) while position readings answer at once: parts taken
+// before or during a move arrive after the driver has seen the camera at rest. The
+// driver (with the stream reader running) must measure only images taken after the
+// rest reading, so the poses are those of the virtual camera directly.
+TEST(CaptureThroughEmulatorWithFaults, LaggingStreamDoesNotChangeTheResult) {
+  const CaptureResult& direct = DirectCapture();
+  const Plant plant = PaperLine();
+  auto served = SimPtzCamera::Create(plant);
+  ASSERT_TRUE(served.ok());
+  CameraEmulatorOptions slow;
+  slow.stream_delay_ms = 80;
+  auto emulator = Serve(**served, CameraEmulatorOptions::Protocol::kVapix, slow);
+  OpenCameraOptions drivers = FastDrivers();
+  drivers.vapix.use_stream = true;
+  ::setenv(kCameraPasswordEnv, kPassword, 1);
+  auto camera = OpenCamera(plant, Uri("vapix", *emulator), drivers);
+  ::unsetenv(kCameraPasswordEnv);
+  ASSERT_TRUE(camera.ok()) << camera.error().ToString();
+  auto capture = RunCapture(plant, **camera, Detector(), {});
+  ASSERT_TRUE(capture.ok()) << capture.error().ToString();
+  EXPECT_GT(emulator->stats().frames_streamed, 0) << "the stream ran during the capture";
+  EXPECT_EQ(capture->observations.missing_tags, direct.observations.missing_tags);
   ExpectSamePoses(direct, *capture);
 }
 
