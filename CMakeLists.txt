@@ -15,6 +15,7 @@ option(PLANTSHADOW_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(PlantshadowTargets)
+include(PlantshadowEmbed)
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

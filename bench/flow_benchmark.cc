@@ -1,11 +1,13 @@
 // Flow analysis benchmark (issue 7 floors): ~1 million RTLS samples on the
 // learning-factory layout, imported from an in-memory CSV and analysed, in
 // <= 2 s wall and <= 500 MB peak (getrusage ru_maxrss). Before it reports, it
-// checks the result against the simulator's truth: every visit found, none
-// invented, dwell and transport times within +-2 s, speeds within +-5 %.
-//   flow_benchmark [--samples N] [--json FILE]
+// checks the result against the simulator's truth (flow_truth.h): every visit
+// found, none invented, dwell and transport times within +-2 s, speeds within
+// +-5 %. Product routes are free station routes (trace_sim.h RouteIsFree).
+//   flow_benchmark [--samples N] [--json FILE] [--list N]
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -15,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "plantshadow/flow/flow_analysis.h"
+#include "plantshadow/flow/flow_truth.h"
 #include "plantshadow/flow/trace_sim.h"
 #include "plantshadow/plant/scenarios.h"
 
@@ -24,7 +27,9 @@ int main(int argc, char** argv) {
   CLI::App app{"flow benchmark"};
   int64_t target = 1000000;
   std::string json_path;
+  int list = 0;
   app.add_option("--samples", target, "Approximate number of RTLS samples");
+  app.add_option("--list", list, "Print the N worst transports (speed error) with what their true route crosses");
   app.add_option("--json", json_path, "Write the figures as JSON");
   CLI11_PARSE(app, argc, argv);
 
@@ -33,8 +38,8 @@ int main(int argc, char** argv) {
   const FlowLayout layout = BuildFlowLayoutFromPoses(plant, poses, 0.3).value();
   // Each product: 20 facilities, dwell 100..300 s, at 2 Hz about 8500 samples.
   const int products = std::max<int>(1, static_cast<int>(target / 8500));
-  std::vector<ProductRoute> routes = MakeRandomRoutes(layout, products, 20, 1765540800.0, 7.0, 100.0, 300.0, 42);
-  for (ProductRoute& r : routes) r.path = DistanceModel::kStationRoute;
+  const std::vector<ProductRoute> routes =
+      MakeRandomRoutes(layout, products, 20, 1765540800.0, 7.0, 100.0, 300.0, 42, DistanceModel::kStationRoute);
   TraceSimOptions sim_options;
   sim_options.seed = 42;
   sim_options.noise_sigma = 0.07;
@@ -60,38 +65,31 @@ int main(int argc, char** argv) {
   const double analysis_s = std::chrono::duration<double>(t2 - t1).count();
   const double peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
 
-  // Check against the truth (simulator order: visits and transports per product, in route order).
-  int missing = 0, invented = 0, dwell_bad = 0, transport_bad = 0, speed_bad = 0;
-  double worst_dwell = 0.0, worst_transport = 0.0, worst_speed = 0.0;
-  size_t tv = 0, tt = 0;
+  // Check against the truth (flow_truth.h); the list pairs transports in simulator order.
+  const TruthComparison truth = CompareWithTruth(*flow, TruthOf(sim), {});
+  struct Bad {
+    double speed_error;
+    const Transport* x;
+    const TrueTransport* t;
+  };
+  std::vector<Bad> bad;
+  size_t tt = 0;
   for (const ProductFlow& p : flow->products) {
     size_t n_true = 0;
-    while (tv + n_true < sim.visits.size() && sim.visits[tv + n_true].tag == p.tag) ++n_true;
-    if (n_true != p.visits.size()) {
-      missing += static_cast<int>(n_true > p.visits.size() ? n_true - p.visits.size() : 0);
-      invented += static_cast<int>(p.visits.size() > n_true ? p.visits.size() - n_true : 0);
-      tv += n_true;
-      tt += n_true > 0 ? n_true - 1 : 0;
-      continue;
+    while (tt + n_true < sim.transports.size() && sim.transports[tt + n_true].tag == p.tag) ++n_true;
+    for (size_t k = 0; k < p.transports.size() && k < n_true; ++k) {
+      const TrueTransport& t = sim.transports[tt + k];
+      if (p.transports[k].from_id == t.from_id && p.transports[k].to_id == t.to_id) {
+        bad.push_back({std::abs(p.transports[k].speed / t.speed - 1.0), &p.transports[k], &t});
+      }
     }
-    for (const Visit& v : p.visits) {
-      const TrueVisit& t = sim.visits[tv++];
-      if (t.facility_id != v.facility_id) ++invented;
-      const double e = std::abs(v.Dwell() - (t.end - t.start));
-      worst_dwell = std::max(worst_dwell, e);
-      dwell_bad += e > 2.0;
-    }
-    for (const Transport& x : p.transports) {
-      const TrueTransport& t = sim.transports[tt++];
-      const double e = std::abs(x.Duration() - (t.end - t.start));
-      const double es = std::abs(x.speed / t.speed - 1.0);
-      worst_transport = std::max(worst_transport, e);
-      worst_speed = std::max(worst_speed, es);
-      transport_bad += e > 2.0;
-      speed_bad += es > 0.05;
-    }
+    tt += n_true;
   }
-  const bool correct = missing == 0 && invented == 0 && dwell_bad == 0 && transport_bad == 0 && speed_bad == 0;
+  const int missing = truth.missing_visits, invented = truth.invented_visits, dwell_bad = truth.dwell_over,
+            transport_bad = truth.transport_over, speed_bad = truth.speed_over;
+  const double worst_dwell = truth.worst_dwell_error, worst_transport = truth.worst_transport_error,
+               worst_speed = truth.worst_speed_error;
+  const bool correct = truth.Ok();
   const bool floors = import_s + analysis_s <= 2.0 && peak_mb <= 500.0;
   std::printf("flow_benchmark: %lld samples (%d products, %zu visits, %zu transports)\n",
               static_cast<long long>(trace->SampleCount()), products, sim.visits.size(), sim.transports.size());
@@ -100,12 +98,33 @@ int main(int argc, char** argv) {
   std::printf("  truth: %d missing, %d invented, worst dwell error %.2f s (%d > 2 s), transport %.2f s (%d > 2 s), "
               "speed %.2f %% (%d > 5 %%)\n",
               missing, invented, worst_dwell, dwell_bad, worst_transport, transport_bad, 100.0 * worst_speed, speed_bad);
+  std::sort(bad.begin(), bad.end(), [](const Bad& a, const Bad& b) { return a.speed_error > b.speed_error; });
+  for (int i = 0; i < list && i < static_cast<int>(bad.size()); ++i) {
+    const Bad& b = bad[static_cast<size_t>(i)];
+    const FacilityZone& za = layout.zones[static_cast<size_t>(layout.FindZone(b.t->from_id))];
+    const FacilityZone& zb = layout.zones[static_cast<size_t>(layout.FindZone(b.t->to_id))];
+    const std::vector<Eigen::Vector2d> route = StationRoute(za, zb);
+    std::string crosses;
+    for (const FacilityZone& z : layout.zones) {
+      if (z.id == za.id || z.id == zb.id) continue;
+      bool in = false;
+      for (size_t k = 1; k < route.size() && !in; ++k) {
+        for (int j = 0; j <= 100 && !in; ++j) in = z.Contains(route[k - 1] + (j / 100.0) * (route[k] - route[k - 1]));
+      }
+      if (in) crosses += " " + z.id;
+    }
+    std::printf("  %s %s->%s: true %.2f s %.2f m %.3f m/s, found %.2f s (start %+.2f, end %+.2f) speed %+.1f %%;%s%s\n",
+                b.t->tag.c_str(), b.t->from_id.c_str(), b.t->to_id.c_str(), b.t->end - b.t->start, b.t->length,
+                b.t->speed, b.x->Duration(), b.x->start - b.t->start, b.x->end - b.t->end,
+                100.0 * (b.x->speed / b.t->speed - 1.0), crosses.empty() ? "" : " crosses", crosses.c_str());
+  }
   if (!json_path.empty()) {
     nlohmann::json j = {{"benchmark", "flow"},
                         {"samples", trace->SampleCount()},
                         {"products", products},
                         {"visits", sim.visits.size()},
                         {"transports", sim.transports.size()},
+                        {"transports_matched", truth.matched_transports},
                         {"import_s", import_s},
                         {"analysis_s", analysis_s},
                         {"wall_s", import_s + analysis_s},

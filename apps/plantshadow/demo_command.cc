@@ -1,8 +1,14 @@
 // `plantshadow demo [--scenario paper-line] [--out DIR]`: the embedded default —
 // a full capture of a built-in scenario on the virtual camera, compared with
-// the truth and with the paper's published figures.
+// the truth and with the paper's published figures. A scenario that ships an
+// RTLS sample (learning-factory) then has the sample's flow analysed on the
+// captured layout, into OUT/flow/, and compared with the sample's truth.
+#include <filesystem>
+#include <iostream>
+
 #include "capture_options.h"
 #include "command.h"
+#include "plantshadow/flow/rtls_sample.h"
 #include "plantshadow/plant/plant_file.h"
 #include "plantshadow/plant/scenarios.h"
 
@@ -24,7 +30,14 @@ RunFn SetupDemo(CLI::App& sub) {
     if (!yaml.ok()) return Fail(yaml.error().message);
     auto plant = LoadScenario(args->scenario);
     if (!plant.ok()) return Fail(plant.error().message);
-    return RunCaptureCommand(*plant, *yaml, {}, args->out, args->flags);
+    const int code = RunCaptureCommand(*plant, *yaml, {}, args->out, args->flags);
+    if (code != 0 || !RtlsSampleFor(args->scenario).ok()) return code;
+    const std::filesystem::path flow_dir = std::filesystem::path(args->out) / "flow";
+    auto flow = RunSampleFlow(args->scenario, args->out, flow_dir);
+    if (!flow.ok()) return Fail("flow analysis of the RTLS sample: " + flow.error().ToString());
+    std::cout << "\nmaterial flow of the shipped RTLS sample on the captured layout:\n"
+              << flow->summary << "written to " << flow_dir.string() << "/\n";
+    return 0;
   };
 }
 

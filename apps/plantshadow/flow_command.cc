@@ -3,7 +3,7 @@
 // its truth for a plant (flow/trace_sim.h), e.g. the shipped sample:
 //   plantshadow flow simulate --scenario learning-factory
 //     --trace scenarios/rtls/learning-factory.csv --truth scenarios/rtls/learning-factory-truth.csv
-// (one line; scripts/make-rtls-sample.sh runs it).
+// (one line; scenarios/rtls/make-sample.sh runs it).
 #include <iostream>
 
 #include "command.h"
@@ -48,8 +48,8 @@ int RunSimulate(const FlowArgs& a) {
   o.noise_sigma = a.noise;
   o.sample_rate_hz = a.rate;
   std::vector<ProductRoute> routes =
-      MakeRandomRoutes(*layout, a.products, a.steps, a.start, a.stagger, a.dwell_min, a.dwell_max, a.seed);
-  for (ProductRoute& r : routes) r.path = a.distance == "straight" ? DistanceModel::kStraight : DistanceModel::kStationRoute;
+      MakeRandomRoutes(*layout, a.products, a.steps, a.start, a.stagger, a.dwell_min, a.dwell_max, a.seed,
+                       a.distance == "straight" ? DistanceModel::kStraight : DistanceModel::kStationRoute);
   Result<SimulatedTrace> sim = SimulateTrace(*layout, routes, o);
   if (!sim.ok()) return Fail(sim.error().ToString());
   const std::string trace = a.sim_format == "quuppa" ? SimulatedTraceToQuuppaJson(*sim) : SimulatedTraceToCsv(*sim, true);

@@ -88,6 +88,65 @@ double ArcLengthOfNearest(const std::vector<Eigen::Vector2d>& r, const Eigen::Ve
   return best_s;
 }
 
+// Stationary samples on each side of a move that the move fit sees (they pin its ends).
+constexpr double kPlateauS = 3.0;
+
+// The constant-speed move between two stops (step 4), fitted by least squares
+// (Levenberg-Marquardt) to the progress p_i of the samples at t_i:
+//   h(t) = pa + (pb - pa) clamp((t - t0) / (t1 - t0), 0, 1).
+// (*t0, *t1) come in as the starting point. false (unchanged) when fewer than
+// two samples lie strictly inside the fitted move (the ends are not determined).
+bool FitMove(const std::vector<double>& t, const std::vector<double>& p, double pa, double pb, double* t0,
+             double* t1) {
+  const double d = pb - pa;
+  const auto cost = [&](double a, double b) {
+    double c = 0.0;
+    for (size_t i = 0; i < t.size(); ++i) {
+      const double r = p[i] - (pa + d * std::clamp((t[i] - a) / (b - a), 0.0, 1.0));
+      c += r * r;
+    }
+    return c;
+  };
+  double a = *t0, b = *t1;
+  if (!(b - a > 1e-3) || !(std::abs(d) > 0.0)) return false;
+  double c = cost(a, b), lambda = 1e-3;
+  for (int iter = 0; iter < 50; ++iter) {
+    double h00 = 0.0, h01 = 0.0, h11 = 0.0, g0 = 0.0, g1 = 0.0;
+    for (size_t i = 0; i < t.size(); ++i) {
+      if (t[i] <= a || t[i] >= b) continue;
+      const double u = (t[i] - a) / (b - a);
+      const double r = p[i] - (pa + d * u);
+      const double j0 = d * (u - 1.0) / (b - a), j1 = -d * u / (b - a);  // dh/dt0, dh/dt1
+      h00 += j0 * j0;
+      h01 += j0 * j1;
+      h11 += j1 * j1;
+      g0 += j0 * r;
+      g1 += j1 * r;
+    }
+    const double m00 = h00 * (1.0 + lambda), m11 = h11 * (1.0 + lambda), det = m00 * m11 - h01 * h01;
+    if (!(det > 0.0)) return false;
+    const double da = (m11 * g0 - h01 * g1) / det, db = (m00 * g1 - h01 * g0) / det;
+    const double na = a + da, nb = b + db;
+    const double nc = nb - na > 1e-3 ? cost(na, nb) : std::numeric_limits<double>::infinity();
+    if (nc <= c) {
+      a = na;
+      b = nb;
+      c = nc;
+      lambda = std::max(lambda * 0.1, 1e-9);
+      if (std::abs(da) + std::abs(db) < 1e-5) break;
+    } else {
+      lambda *= 10.0;
+      if (lambda > 1e8) break;
+    }
+  }
+  int inside = 0;
+  for (const double ti : t) inside += ti > a && ti < b;
+  if (inside < 2) return false;
+  *t0 = a;
+  *t1 = b;
+  return true;
+}
+
 std::vector<Run> MakeRuns(const std::vector<int>& labels) {
   std::vector<Run> runs;
   for (size_t i = 0; i < labels.size(); ++i) {
@@ -223,36 +282,63 @@ ProductFlow AnalyzeTrack(const TagTrack& track, const FlowLayout& layout, const 
     const FacilityZone& za = layout.zones[static_cast<size_t>(A.visit.zone)];
     const FacilityZone& zb = layout.zones[static_cast<size_t>(B.visit.zone)];
     const size_t a = A.stop_last + 1, b = B.stop_first - 1;  // B.stop_first > A.stop_last >= 0
-    if (!A.visit.has_stop || !B.visit.has_stop || a > b || s[b].t <= s[a].t) continue;
+    if (!A.visit.has_stop || !B.visit.has_stop || !(s[B.stop_first].t > s[A.stop_last].t)) continue;
     const std::vector<Eigen::Vector2d> route = o.speed_distance == DistanceModel::kStraight
                                                    ? std::vector<Eigen::Vector2d>{za.centre, zb.centre}
                                                    : StationRoute(za, zb);
     const double L = RouteLength(route);
-    // Least-squares line progress = v (t - t_leave) through every moving sample a..b.
-    double mt = 0.0, ms = 0.0;
-    const double m = static_cast<double>(b - a + 1);
-    std::vector<double>& prog = xs;  // reuse the scratch buffer
-    prog.clear();
-    for (size_t i = a; i <= b; ++i) {
-      prog.push_back(ArcLengthOfNearest(route, {s[i].x, s[i].y}));
-      mt += s[i].t - s[a].t;
-      ms += prog.back();
+    // Start: the least-squares line progress = v (t - t_leave) through the moving
+    // samples a..b, or (too few of them) the last and first stop samples.
+    double t_leave = s[A.stop_last].t, t_arrive = s[B.stop_first].t;
+    if (a <= b && s[b].t > s[a].t) {
+      double mt = 0.0, ms = 0.0;
+      const double m = static_cast<double>(b - a + 1);
+      std::vector<double>& prog = xs;  // reuse the scratch buffer
+      prog.clear();
+      for (size_t i = a; i <= b; ++i) {
+        prog.push_back(ArcLengthOfNearest(route, {s[i].x, s[i].y}));
+        mt += s[i].t - s[a].t;
+        ms += prog.back();
+      }
+      mt /= m;
+      ms /= m;
+      double stt = 0.0, sts = 0.0;
+      for (size_t i = a; i <= b; ++i) {
+        const double dt = s[i].t - s[a].t - mt;
+        stt += dt * dt;
+        sts += dt * (prog[i - a] - ms);
+      }
+      if (stt > 0.0 && sts > 0.0) {
+        const double v = sts / stt;
+        const double t_mean = s[a].t + mt;
+        const double sa = ms - v * (t_mean - s[a].t), sb = ms + v * (s[b].t - t_mean);  // on the fitted line
+        t_leave = std::clamp(s[a].t - sa / v, s[A.stop_last].t - o.stop_radius / v, s[a].t);
+        t_arrive = std::clamp(s[b].t + (L - sb) / v, s[b].t, s[B.stop_first].t + o.stop_radius / v);
+      }
     }
-    mt /= m;
-    ms /= m;
-    double stt = 0.0, sts = 0.0;
-    for (size_t i = a; i <= b; ++i) {
-      const double dt = s[i].t - s[a].t - mt;
-      stt += dt * dt;
-      sts += dt * (prog[i - a] - ms);
+    // The move fit over the moving samples and kPlateauS of each stop.
+    size_t i0 = A.stop_last, i1 = B.stop_first;
+    while (i0 > A.stop_first && s[i0 - 1].t >= s[A.stop_last].t - kPlateauS) --i0;
+    while (i1 < B.stop_last && s[i1 + 1].t <= s[B.stop_first].t + kPlateauS) ++i1;
+    std::vector<double>& ts = ys;  // scratch
+    std::vector<double>& ps = xs;
+    ts.clear();
+    ps.clear();
+    std::vector<double> before, after;
+    for (size_t i = i0; i <= i1; ++i) {
+      ts.push_back(s[i].t);
+      ps.push_back(ArcLengthOfNearest(route, {s[i].x, s[i].y}));
+      if (s[i].t <= s[A.stop_last].t) before.push_back(ps.back());
+      if (s[i].t >= s[B.stop_first].t) after.push_back(ps.back());
     }
-    if (!(stt > 0.0) || !(sts > 0.0)) continue;
-    const double v = sts / stt;
-    const double t_mean = s[a].t + mt;
-    speed[k] = v;
-    const double sa = ms - v * (t_mean - s[a].t), sb = ms + v * (s[b].t - t_mean);  // on the fitted line
-    leave[k] = std::clamp(s[a].t - sa / v, s[A.stop_last].t - o.stop_radius / v, s[a].t);
-    arrive[k + 1] = std::clamp(s[b].t + (L - sb) / v, s[b].t, s[B.stop_first].t + o.stop_radius / v);
+    const double pa = before.empty() ? 0.0 : Median(&before), pb = after.empty() ? L : Median(&after);
+    if (!FitMove(ts, ps, pa, pb, &t_leave, &t_arrive)) continue;
+    t_leave = std::max(t_leave, s[A.stop_first].t);
+    t_arrive = std::min(t_arrive, s[B.stop_last].t);
+    if (!(t_arrive > t_leave)) continue;
+    speed[k] = L / (t_arrive - t_leave);
+    leave[k] = t_leave;
+    arrive[k + 1] = t_arrive;
   }
   for (size_t k = 0; k < n; ++k) {
     Visit& v = work[k].visit;

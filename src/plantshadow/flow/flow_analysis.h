@@ -29,16 +29,25 @@
 //     of stop_radius and of drop-outs at the moment of arrival or departure.
 //  4. Transport A -> B (consecutive visits): with a = l_A + 1, b = f_B - 1 and
 //     L the layout distance (DistanceModel: straight c_A c_B, or the station
-//     route c_A -> out(A) -> in(B) -> c_B of flow_layout.h),
-//       v = (L - |p_a - c_A| - |p_b - c_B|) / (t_b - t_a),
-//     transport time T = dwell_start_B - dwell_end_A, speed = L / T (= v): the
+//     route c_A -> out(A) -> in(B) -> c_B of flow_layout.h), each sample's
+//     progress p_i is the arc length of its nearest point on that route. The
+//     move is fitted by least squares (Levenberg-Marquardt) to the samples from
+//     3 s before l_A to 3 s after f_B, stop samples included:
+//       p(t) = p_A + (p_B - p_A) clamp((t - t_leave) / (t_arrive - t_leave), 0, 1),
+//     p_A, p_B the median progress of the stop samples in that window, starting
+//     from the line through the moving samples a..b. The stationary samples pin
+//     the ends, so neither stop_radius nor a drop-out at departure biases them.
+//     dwell_end_A = t_leave, dwell_start_B = t_arrive (this replaces the
+//     extrapolation of step 3), T = t_arrive - t_leave, speed = L / T: the
 //     paper's "real distance between the facilities from the layout combined
-//     with the time records". path_length is what the product travelled as the
-//     RTLS saw it: the samples a..b smoothed (centred moving average over
+//     with the time records". Precision: about (sigma / v) sqrt(12 / n) in T for
+//     n moving samples, so a 2.5 m hop at 1 m/s seen at 2 Hz with 7 cm noise has
+//     a speed sigma of about 4 %. path_length is what the product travelled as
+//     the RTLS saw it: the samples a..b smoothed (centred moving average over
 //     smoothing_window_s), decimated to steps >= path_min_step, plus the legs
-//     |p_a - c_A| and |p_b - c_B|. If t_b <= t_a (too few samples in between)
-//     v is unknown: the dwell ends are the midpoints of the bracketing samples
-//     and speed_known = false.
+//     |p_a - c_A| and |p_b - c_B|. With fewer than two samples inside the fitted
+//     move (a drop-out over the whole transport) the speed is unknown: the
+//     dwell ends are the midpoints of the bracketing samples, speed_known = false.
 //     A visit at a track's start or end without a transport on that side uses
 //     the other side's v; a track that starts (ends) inside the stop starts
 //     (ends) the dwell at its first (last) sample: start_truncated/end_truncated.

@@ -48,7 +48,59 @@ void AppendCsvRow(std::string* out, const std::string& tag, double t, double x, 
   out->append(buf, static_cast<size_t>(n));
 }
 
+// Whether the segment p q meets the box |(R(yaw)^T (x - centre))_k| <= half_k
+// (Liang-Barsky clipping in the box's frame).
+bool SegmentMeetsBox(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& centre, double yaw,
+                     const Eigen::Vector2d& half) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const auto local = [&](const Eigen::Vector2d& x) {
+    const Eigen::Vector2d d = x - centre;
+    return Eigen::Vector2d(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+  };
+  const Eigen::Vector2d a = local(p), d = local(q) - a;
+  double u0 = 0.0, u1 = 1.0;
+  for (int k = 0; k < 2; ++k) {
+    if (std::abs(d[k]) < 1e-12) {
+      if (std::abs(a[k]) > half[k]) return false;
+      continue;
+    }
+    double ua = (-half[k] - a[k]) / d[k], ub = (half[k] - a[k]) / d[k];
+    if (ua > ub) std::swap(ua, ub);
+    u0 = std::max(u0, ua);
+    u1 = std::min(u1, ub);
+    if (u0 > u1) return false;
+  }
+  return true;
+}
+
+bool InFootprint(const FacilityZone& z, const Eigen::Vector2d& p) {
+  const double c = std::cos(z.yaw), s = std::sin(z.yaw);
+  const Eigen::Vector2d d = p - z.centre;
+  return std::abs(c * d.x() + s * d.y()) <= z.half_size.x() && std::abs(-s * d.x() + c * d.y()) <= z.half_size.y();
+}
+
 }  // namespace
+
+std::vector<Eigen::Vector2d> SimulatedRoute(const FacilityZone& from, const FacilityZone& to, DistanceModel path) {
+  return path == DistanceModel::kStraight ? std::vector<Eigen::Vector2d>{from.centre, to.centre} : StationRoute(from, to);
+}
+
+bool RouteIsFree(const FlowLayout& layout, const FacilityZone& from, const FacilityZone& to, DistanceModel path) {
+  const std::vector<Eigen::Vector2d> route = SimulatedRoute(from, to, path);
+  for (size_t k = 1; k < route.size(); ++k) {
+    const Eigen::Vector2d &p = route[k - 1], &q = route[k];
+    if ((q - p).norm() < 1e-9) continue;
+    for (const FacilityZone& z : layout.zones) {
+      // A leg may leave or enter the footprint it starts or ends in (the work point is inside it).
+      if (InFootprint(z, p) || InFootprint(z, q)) continue;
+      if (SegmentMeetsBox(p, q, z.centre, z.yaw, z.half_size)) return false;
+    }
+    for (const Column& c : layout.hall.columns) {
+      if (SegmentMeetsBox(p, q, c.centre, 0.0, 0.5 * c.size)) return false;
+    }
+  }
+  return true;
+}
 
 Status TraceSimOptions::Check() const {
   const auto bad = [](const std::string& m) { return MakeError(ErrorCode::kInvalidArgument, "trace simulator: " + m); };
@@ -105,8 +157,7 @@ Result<SimulatedTrace> SimulateTrace(const FlowLayout& layout, const std::vector
         }
         const FacilityZone& from = layout.zones[static_cast<size_t>(prev)];
         Piece move;
-        move.points = route.path == DistanceModel::kStraight ? std::vector<Eigen::Vector2d>{from.centre, z.centre}
-                                                             : StationRoute(from, z);
+        move.points = SimulatedRoute(from, z, route.path);
         const double length = PathLength(move.points, &move.cumulative);
         move.speed = route.speed;
         move.t0 = t;
@@ -178,7 +229,8 @@ Result<SimulatedTrace> SimulateTrace(const FlowLayout& layout, const std::vector
 }
 
 std::vector<ProductRoute> MakeRandomRoutes(const FlowLayout& layout, int products, int steps, double start_time,
-                                           double stagger_s, double min_dwell_s, double max_dwell_s, unsigned seed) {
+                                           double stagger_s, double min_dwell_s, double max_dwell_s, unsigned seed,
+                                           std::optional<DistanceModel> path) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<ProductRoute> routes;
@@ -190,12 +242,25 @@ std::vector<ProductRoute> MakeRandomRoutes(const FlowLayout& layout, int product
     r.tag = name;
     r.start_time = start_time + stagger_s * p;
     r.speed = 0.6 + 0.6 * unit(rng);
-    r.path = p % 2 == 0 ? DistanceModel::kStationRoute : DistanceModel::kStraight;
+    r.path = path ? *path : p % 2 == 0 ? DistanceModel::kStationRoute : DistanceModel::kStraight;
     std::iota(order.begin(), order.end(), size_t{0});
     std::shuffle(order.begin(), order.end(), rng);
+    // order[0] first; then, while steps are left, a random one of the facilities not
+    // yet visited that a free route leads to from the current one.
     const size_t n = std::min(order.size(), static_cast<size_t>(std::max(steps, 1)));
-    for (size_t k = 0; k < n; ++k) {
-      r.steps.push_back({layout.zones[order[k]].id, min_dwell_s + (max_dwell_s - min_dwell_s) * unit(rng)});
+    size_t visited = 1;  // order[0, visited) is the route so far
+    while (true) {
+      r.steps.push_back({layout.zones[order[visited - 1]].id, min_dwell_s + (max_dwell_s - min_dwell_s) * unit(rng)});
+      if (visited == n) break;
+      const FacilityZone& here = layout.zones[order[visited - 1]];
+      std::vector<size_t> free;
+      for (size_t k = visited; k < order.size(); ++k) {
+        if (RouteIsFree(layout, here, layout.zones[order[k]], r.path)) free.push_back(k);
+      }
+      if (free.empty()) break;
+      const size_t pick = free[std::min(free.size() - 1, static_cast<size_t>(unit(rng) * static_cast<double>(free.size())))];
+      std::swap(order[visited], order[pick]);
+      ++visited;
     }
     routes.push_back(std::move(r));
   }

@@ -19,6 +19,7 @@
 // a later row of the same tag).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -89,12 +90,25 @@ struct SimulatedTrace {
 Result<SimulatedTrace> SimulateTrace(const FlowLayout& true_layout, const std::vector<ProductRoute>& routes,
                                      const TraceSimOptions& options);
 
+// The path the simulator moves a product along from `from` to `to`: the straight
+// line c_A c_B, or the station route c_A -> out(A) -> in(B) -> c_B.
+std::vector<Eigen::Vector2d> SimulatedRoute(const FacilityZone& from, const FacilityZone& to, DistanceModel path);
+// Whether a product can physically take that path: no leg meets a facility's
+// footprint (without margin) other than one the leg starts or ends in, nor a
+// hall column. (A station route that runs back through A's own body, or a
+// straight line through a third machine, is not free.)
+bool RouteIsFree(const FlowLayout& layout, const FacilityZone& from, const FacilityZone& to, DistanceModel path);
+
 // Random routes for benchmarks and samples: `products` tags starting every
-// `stagger_s`, each visiting `steps` distinct facilities (random order, as far as
-// the layout has facilities), dwell uniform in [min_dwell_s, max_dwell_s], speed
-// uniform in [0.6, 1.2] m/s, alternating straight and station-route paths.
+// `stagger_s`, all on `path` (or, without one, alternating station-route and
+// straight paths), each starting at a
+// random facility and then moving on to a random facility not yet visited that a
+// free route (RouteIsFree) leads to, until it has visited `steps` facilities or
+// no free route is left; dwell uniform in [min_dwell_s, max_dwell_s], speed
+// uniform in [0.6, 1.2] m/s.
 std::vector<ProductRoute> MakeRandomRoutes(const FlowLayout& layout, int products, int steps, double start_time,
-                                           double stagger_s, double min_dwell_s, double max_dwell_s, unsigned seed);
+                                           double stagger_s, double min_dwell_s, double max_dwell_s, unsigned seed,
+                                           std::optional<DistanceModel> path = std::nullopt);
 
 // tag_id,timestamp,x,y  (timestamp ISO 8601 UTC with ms, or epoch ms when !iso_time; x, y in mm precision).
 std::string SimulatedTraceToCsv(const SimulatedTrace& trace, bool iso_time);

@@ -1,0 +1,221 @@
+#include "plantshadow/flow/flow_truth.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+
+namespace plantshadow {
+namespace {
+
+constexpr std::string_view kHeader = "kind,tag_id,facility_or_from,to,start,end,duration_s,length_m,speed_m_s";
+constexpr size_t kMaxProblems = 10;
+
+std::vector<std::string_view> Split(std::string_view line) {
+  std::vector<std::string_view> fields;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    fields.push_back(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return fields;
+}
+
+bool ParseNumber(std::string_view s, double* value) {
+  if (s.empty()) return false;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), *value);
+  return ec == std::errc() && ptr == s.data() + s.size() && std::isfinite(*value);
+}
+
+void Note(TruthComparison* c, const std::string& problem) {
+  if (c->problems.size() < kMaxProblems) c->problems.push_back(problem);
+}
+
+std::string Format(const char* format, double a, double b = 0.0, double c = 0.0) {
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), format, a, b, c);
+  return buf;
+}
+
+}  // namespace
+
+Result<FlowTruth> ParseFlowTruthCsv(std::string_view text, const std::string& source) {
+  FlowTruth truth;
+  size_t pos = 0;
+  int line_no = 0;
+  bool header = false;
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(pos, end - pos);
+    pos = end + 1;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.empty()) continue;
+    const std::string where = source + ":" + std::to_string(line_no) + ": ";
+    if (!header) {
+      if (line != kHeader) return MakeError(ErrorCode::kParse, where + "expected the header " + std::string(kHeader));
+      header = true;
+      continue;
+    }
+    const std::vector<std::string_view> f = Split(line);
+    if (f.size() != 9) {
+      return MakeError(ErrorCode::kParse, where + "expected 9 columns, got " + std::to_string(f.size()));
+    }
+    if (f[1].empty()) return MakeError(ErrorCode::kParse, where + "column tag_id: empty");
+    if (f[2].empty()) return MakeError(ErrorCode::kParse, where + "column facility_or_from: empty");
+    Result<double> start = ParseRtlsTimestamp(f[4]);
+    if (!start.ok()) return MakeError(ErrorCode::kParse, where + "column start: " + start.error().message);
+    Result<double> stop = ParseRtlsTimestamp(f[5]);
+    if (!stop.ok()) return MakeError(ErrorCode::kParse, where + "column end: " + stop.error().message);
+    if (!(*stop >= *start)) return MakeError(ErrorCode::kParse, where + "end is before start");
+    if (f[0] == "visit") {
+      truth.visits.push_back({std::string(f[1]), std::string(f[2]), *start, *stop});
+    } else if (f[0] == "transport") {
+      if (f[3].empty()) return MakeError(ErrorCode::kParse, where + "column to: empty");
+      TrueTransport t{std::string(f[1]), std::string(f[2]), std::string(f[3]), *start, *stop, 0.0, 0.0};
+      if (!ParseNumber(f[7], &t.length) || !(t.length > 0.0)) {
+        return MakeError(ErrorCode::kParse, where + "column length_m: expected a length > 0 in metres, got '" +
+                                                std::string(f[7]) + "'");
+      }
+      if (!ParseNumber(f[8], &t.speed) || !(t.speed > 0.0)) {
+        return MakeError(ErrorCode::kParse, where + "column speed_m_s: expected a speed > 0 in m/s, got '" +
+                                                std::string(f[8]) + "'");
+      }
+      truth.transports.push_back(std::move(t));
+    } else {
+      return MakeError(ErrorCode::kParse,
+                       where + "column kind: expected visit or transport, got '" + std::string(f[0]) + "'");
+    }
+  }
+  if (!header) return MakeError(ErrorCode::kParse, source + ": empty (expected the header " + std::string(kHeader) + ")");
+  return truth;
+}
+
+FlowTruth TruthOf(const SimulatedTrace& sim) { return {sim.visits, sim.transports}; }
+
+TruthComparison CompareWithTruth(const FlowResult& flow, const FlowTruth& truth, const TruthTolerances& tol) {
+  TruthComparison c;
+  c.true_visits = static_cast<int>(truth.visits.size());
+  c.true_transports = static_cast<int>(truth.transports.size());
+  // Per tag: true visits in time order, true transports by (from visit end, to visit start).
+  std::map<std::string, std::vector<const TrueVisit*>> visits_of;
+  for (const TrueVisit& v : truth.visits) visits_of[v.tag].push_back(&v);
+  for (auto& [tag, list] : visits_of) {
+    std::sort(list.begin(), list.end(), [](const TrueVisit* a, const TrueVisit* b) { return a->start < b->start; });
+  }
+  std::map<std::string, std::vector<const TrueTransport*>> transports_of;
+  for (const TrueTransport& t : truth.transports) transports_of[t.tag].push_back(&t);
+
+  int matched_true = 0;
+  for (const ProductFlow& p : flow.products) {
+    c.found_visits += static_cast<int>(p.visits.size());
+    const std::vector<const TrueVisit*>& tv = visits_of[p.tag];
+    std::vector<int> match(p.visits.size(), -1);
+    size_t next = 0;  // true visits before `next` are used or passed
+    for (size_t k = 0; k < p.visits.size(); ++k) {
+      const Visit& v = p.visits[k];
+      for (size_t j = next; j < tv.size(); ++j) {
+        if (tv[j]->facility_id == v.facility_id && v.dwell_start <= tv[j]->end && tv[j]->start <= v.dwell_end) {
+          match[k] = static_cast<int>(j);
+          next = j + 1;
+          break;
+        }
+      }
+      if (match[k] < 0) {
+        ++c.invented_visits;
+        Note(&c, p.tag + ": invented visit at " + v.facility_id + " " + FormatIsoTimestamp(v.dwell_start));
+        continue;
+      }
+      ++matched_true;
+      const TrueVisit& t = *tv[static_cast<size_t>(match[k])];
+      const double e = std::max({std::abs(v.dwell_start - t.start), std::abs(v.dwell_end - t.end),
+                                 std::abs(v.Dwell() - (t.end - t.start))});
+      c.worst_dwell_error = std::max(c.worst_dwell_error, e);
+      if (e > tol.time_s) {
+        ++c.dwell_over;
+        Note(&c, p.tag + " at " + t.facility_id + ": dwell" +
+                     Format(" %+.2f s at the start, %+.2f s at the end", v.dwell_start - t.start, v.dwell_end - t.end));
+      }
+    }
+    for (size_t k = 0; k < p.transports.size() && k + 1 < p.visits.size(); ++k) {
+      if (match[k] < 0 || match[k + 1] != match[k] + 1) continue;
+      const TrueVisit& from = *tv[static_cast<size_t>(match[k])];
+      const TrueVisit& to = *tv[static_cast<size_t>(match[k + 1])];
+      const TrueTransport* t = nullptr;
+      for (const TrueTransport* cand : transports_of[p.tag]) {
+        if (cand->from_id == from.facility_id && cand->to_id == to.facility_id && cand->start == from.end &&
+            cand->end == to.start) {
+          t = cand;
+          break;
+        }
+      }
+      if (t == nullptr) continue;
+      const Transport& x = p.transports[k];
+      ++c.matched_transports;
+      const double e = std::abs(x.Duration() - (t->end - t->start));
+      c.worst_transport_error = std::max(c.worst_transport_error, e);
+      const std::string name = p.tag + " " + t->from_id + "->" + t->to_id;
+      if (e > tol.time_s) {
+        ++c.transport_over;
+        Note(&c, name + Format(": transport %.2f s, true %.2f s", x.Duration(), t->end - t->start));
+      }
+      const double es = x.speed_known ? std::abs(x.speed / t->speed - 1.0) : std::numeric_limits<double>::infinity();
+      c.worst_speed_error = std::max(c.worst_speed_error, es);
+      if (!(es <= tol.speed_fraction)) {
+        ++c.speed_over;
+        Note(&c, x.speed_known ? name + Format(": speed %.3f m/s, true %.3f m/s", x.speed, t->speed)
+                               : name + ": speed unknown");
+      }
+    }
+  }
+  c.matched_visits = matched_true;
+  c.missing_visits = c.true_visits - matched_true;
+  if (c.missing_visits > 0) Note(&c, std::to_string(c.missing_visits) + " true visits not found");
+  if (c.matched_transports < c.true_transports) {
+    Note(&c, std::to_string(c.true_transports - c.matched_transports) + " true transports not found");
+  }
+  return c;
+}
+
+std::string TruthComparisonTable(const FlowResult& flow, const FlowTruth& truth, const TruthComparison& c,
+                                 const TruthTolerances& tol) {
+  struct Sums {
+    int visits = 0;
+    double dwell = 0.0;
+  };
+  std::map<std::string, Sums> true_of;
+  for (const TrueVisit& v : truth.visits) {
+    ++true_of[v.facility_id].visits;
+    true_of[v.facility_id].dwell += v.end - v.start;
+  }
+  std::string out = "against the truth      visits found/true   mean dwell found/true\n";
+  char buf[200];
+  for (const FacilityFlow& f : flow.facilities) {
+    const Sums& t = true_of[f.id];
+    if (f.visits == 0 && t.visits == 0) continue;
+    std::snprintf(buf, sizeof(buf), "  %-20s %6d / %-6d %10.1f s / %.1f s\n", f.id.c_str(), f.visits, t.visits,
+                  f.mean_dwell, t.visits > 0 ? t.dwell / t.visits : 0.0);
+    out += buf;
+  }
+  std::snprintf(buf, sizeof(buf), "  visits: %d of %d found, %d invented\n", c.matched_visits, c.true_visits,
+                c.invented_visits);
+  out += buf;
+  std::snprintf(buf, sizeof(buf), "  dwell: worst error %.2f s (tolerance %.0f s)\n", c.worst_dwell_error, tol.time_s);
+  out += buf;
+  std::snprintf(buf, sizeof(buf), "  transports: %d of %d found, worst time error %.2f s (tolerance %.0f s)\n",
+                c.matched_transports, c.true_transports, c.worst_transport_error, tol.time_s);
+  out += buf;
+  std::snprintf(buf, sizeof(buf), "  speeds: worst error %.1f %% (tolerance %.0f %%)\n", 100.0 * c.worst_speed_error,
+                100.0 * tol.speed_fraction);
+  out += buf;
+  out += c.Ok() ? "  every figure within its tolerance\n" : "  NOT within the tolerances:\n";
+  for (const std::string& p : c.problems) out += "    " + p + "\n";
+  return out;
+}
+
+}  // namespace plantshadow

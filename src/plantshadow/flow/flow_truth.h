@@ -1,0 +1,68 @@
+// A flow analysis against a known truth (a simulated trace's, or the shipped
+// sample's truth file): the issue-7 acceptance rule in one place, for the tests,
+// the benchmark and `plantshadow demo`.
+//
+// Matching, per tag: found visit v matches true visit w when both name the same
+// facility and their intervals [dwell_start, dwell_end] overlap; each true visit
+// is matched at most once, in time order. Found visits without a match are
+// invented, true visits without one are missing. A found transport between two
+// found visits that match consecutive true visits of the tag is compared with
+// the true transport between them; any other transport is unmatched.
+// Tolerances (issue 7): dwell start, end and duration and transport duration
+// within +-time_s; transport speed within +-speed_fraction of the true speed
+// (a transport whose speed is unknown fails).
+// Truth CSV (SimulationTruthToCsv, trace_sim.h):
+//   kind,tag_id,facility_or_from,to,start,end,duration_s,length_m,speed_m_s
+//   visit,P001,RC1,,2025-12-12T12:00:00.000Z,2025-12-12T12:01:53.427Z,113.427,,
+//   transport,P001,RC1,CH1,<start>,<end>,12.343,9.876,0.8001
+// Errors: a malformed row, named by its line and column.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "plantshadow/core/error.h"
+#include "plantshadow/flow/flow_analysis.h"
+#include "plantshadow/flow/trace_sim.h"
+
+namespace plantshadow {
+
+struct FlowTruth {
+  std::vector<TrueVisit> visits;
+  std::vector<TrueTransport> transports;
+};
+
+Result<FlowTruth> ParseFlowTruthCsv(std::string_view text, const std::string& source);
+FlowTruth TruthOf(const SimulatedTrace& sim);
+
+struct TruthTolerances {
+  double time_s = 2.0;
+  double speed_fraction = 0.05;
+};
+
+struct TruthComparison {
+  int true_visits = 0, found_visits = 0, matched_visits = 0, missing_visits = 0, invented_visits = 0;
+  int true_transports = 0, matched_transports = 0;
+  int dwell_over = 0;      // matched visits with start, end or duration off by > time_s
+  int transport_over = 0;  // matched transports with a duration off by > time_s
+  int speed_over = 0;      // matched transports with a speed off by > speed_fraction (or unknown)
+  double worst_dwell_error = 0.0;      // s, over start, end and duration
+  double worst_transport_error = 0.0;  // s
+  double worst_speed_error = 0.0;      // fraction
+  std::vector<std::string> problems;   // the first few, for people
+
+  bool Ok() const {
+    return missing_visits == 0 && invented_visits == 0 && matched_transports == true_transports && dwell_over == 0 &&
+           transport_over == 0 && speed_over == 0;
+  }
+};
+
+TruthComparison CompareWithTruth(const FlowResult& flow, const FlowTruth& truth, const TruthTolerances& tolerances);
+
+// A few lines for the terminal: per facility visits and mean dwell found/true,
+// then the worst errors against the tolerances and the verdict.
+std::string TruthComparisonTable(const FlowResult& flow, const FlowTruth& truth, const TruthComparison& comparison,
+                                 const TruthTolerances& tolerances);
+
+}  // namespace plantshadow
