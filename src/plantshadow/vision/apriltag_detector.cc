@@ -21,6 +21,49 @@ namespace {
 
 // libapriltag puts pixel centres at +0.5; ours are at integers.
 constexpr double kPixelCentreShift = -0.5;
+// Regions smaller than this (after clipping) hold no detectable tag.
+constexpr int kMinRegionPx = 8;
+// Two detections of one id closer than this are one tag seen from two regions.
+constexpr double kSameTagPx = 1.0;
+
+// libapriltag's detections of an image whose pixel (0, 0) is pixel `offset` of
+// `grey`, in our types and pixel convention, appended to `out`.
+void ConvertDetections(zarray_t* detections, const Eigen::Vector2d& offset, const cv::Mat& grey,
+                       const AprilTagDetectorOptions& options, std::vector<TagDetection>& out) {
+  const Eigen::Vector2d shift_px = offset + Eigen::Vector2d::Constant(kPixelCentreShift);
+  Eigen::Matrix3d shift = Eigen::Matrix3d::Identity();
+  shift(0, 2) = shift_px.x();
+  shift(1, 2) = shift_px.y();
+  for (int i = 0; i < zarray_size(detections); ++i) {
+    apriltag_detection_t* det = nullptr;
+    zarray_get(detections, i, &det);
+    if (det->decision_margin < options.min_decision_margin) continue;
+    TagDetection d;
+    d.id = det->id;
+    d.family = det->family->name;
+    d.hamming = det->hamming;
+    d.decision_margin = det->decision_margin;
+    d.centre = Eigen::Vector2d(det->c[0], det->c[1]) + shift_px;
+    for (int k = 0; k < 4; ++k) {
+      d.corners[static_cast<size_t>(k)] = Eigen::Vector2d(det->p[k][0], det->p[k][1]) + shift_px;
+    }
+    Eigen::Matrix3d h;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) h(r, c) = MATD_EL(det->H, r, c);
+    }
+    h = shift * h;
+    d.homography = h / h(2, 2);
+    // On the whole image, so a tag near a region's border is fitted as in a full-frame detection.
+    if (options.subpixel_edges && RefineQuadEdges(grey, det->family->width_at_border, d.corners)) {
+      Eigen::Matrix<double, 2, 4> ideal, refined;
+      ideal << -1, 1, 1, -1, 1, 1, -1, -1;
+      for (int k = 0; k < 4; ++k) refined.col(k) = d.corners[static_cast<size_t>(k)];
+      d.homography = HomographyFromFourPoints(ideal, refined);
+      d.centre = (d.homography * Eigen::Vector3d(0, 0, 1)).hnormalized();
+    }
+    out.push_back(std::move(d));
+  }
+}
 
 }  // namespace
 
@@ -59,6 +102,27 @@ Status AprilTagDetectorOptions::Check() const {
   if (!(min_decision_margin >= 0.0) || !std::isfinite(min_decision_margin)) {
     return MakeError(ErrorCode::kInvalidArgument, "detector options: min_decision_margin = " +
                                                       std::to_string(min_decision_margin) + " (expected >= 0)");
+  }
+  if (min_white_black_diff < 0 || min_white_black_diff > 255) {
+    return MakeError(ErrorCode::kInvalidArgument, "detector options: min_white_black_diff = " +
+                                                      std::to_string(min_white_black_diff) +
+                                                      " (expected 0..255 grey levels)");
+  }
+  return Status::Ok();
+}
+
+Status DetectRequest::Check() const {
+  if (quad_decimate != 0.0 && (!(quad_decimate >= 1.0) || !std::isfinite(quad_decimate))) {
+    return MakeError(ErrorCode::kInvalidArgument, "detect request: quad_decimate = " +
+                                                      std::to_string(quad_decimate) +
+                                                      " (expected >= 1, or 0 for the detector's)");
+  }
+  for (size_t i = 0; i < regions.size(); ++i) {
+    if (regions[i].width < 0 || regions[i].height < 0) {
+      return MakeError(ErrorCode::kInvalidArgument,
+                       "detect request: regions[" + std::to_string(i) + "] has a negative size " +
+                           std::to_string(regions[i].width) + " x " + std::to_string(regions[i].height));
+    }
   }
   return Status::Ok();
 }
@@ -103,6 +167,7 @@ Result<AprilTagDetector> AprilTagDetector::Create(const AprilTagDetectorOptions&
   td->nthreads = options.nthreads;
   td->refine_edges = options.refine_edges;
   td->decode_sharpening = options.decode_sharpening;
+  td->qtp.min_white_black_diff = options.min_white_black_diff;
   td->debug = false;
   for (auto& family : impl->families) {
     errno = 0;
@@ -119,6 +184,10 @@ Result<AprilTagDetector> AprilTagDetector::Create(const AprilTagDetectorOptions&
 }
 
 Result<std::vector<TagDetection>> AprilTagDetector::Detect(const cv::Mat& image) const {
+  return Detect(image, DetectRequest{});
+}
+
+Result<std::vector<TagDetection>> AprilTagDetector::Detect(const cv::Mat& image, const DetectRequest& request) const {
   PS_CHECK(impl_ != nullptr, "AprilTagDetector used after move");
   if (image.empty()) return MakeError(ErrorCode::kInvalidArgument, "AprilTag detection: empty image");
   if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
@@ -126,58 +195,57 @@ Result<std::vector<TagDetection>> AprilTagDetector::Detect(const cv::Mat& image)
                      "AprilTag detection: image type " + cv::typeToString(image.type()) +
                          " (expected 8-bit grey CV_8UC1 or BGR CV_8UC3)");
   }
+  PS_RETURN_IF_ERROR(request.Check());
   cv::Mat grey;
   if (image.channels() == 3) {
     cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
   } else {
-    grey = image;
+    grey = image;  // no copy
   }
-  // libapriltag reads, never writes, the input image; its API is not const-correct.
-  image_u8_t im{grey.cols, grey.rows, static_cast<int32_t>(grey.step[0]), const_cast<uint8_t*>(grey.ptr<uint8_t>(0))};
+  const cv::Rect whole(0, 0, grey.cols, grey.rows);
+  std::vector<cv::Rect> regions;
+  if (request.regions.empty()) {
+    regions.push_back(whole);
+  } else {
+    for (const cv::Rect& r : request.regions) {
+      const cv::Rect clipped = r & whole;
+      if (clipped.width >= kMinRegionPx && clipped.height >= kMinRegionPx) regions.push_back(clipped);
+    }
+  }
 
   std::vector<TagDetection> out;
   {
     std::lock_guard<std::mutex> lock(impl_->mutex);
-    errno = 0;
-    zarray_t* detections = apriltag_detector_detect(impl_->detector, &im);
-    if (detections == nullptr) {
-      return MakeError(ErrorCode::kInternal, "libapriltag detection failed (errno " + std::to_string(errno) + ")");
+    apriltag_detector_t* td = impl_->detector;
+    td->quad_decimate =
+        static_cast<float>(request.quad_decimate > 0.0 ? request.quad_decimate : impl_->options.quad_decimate);
+    for (const cv::Rect& region : regions) {
+      // A view into the grey image (same stride): no copy.
+      // libapriltag reads, never writes, the input image; its API is not const-correct.
+      image_u8_t im{region.width, region.height, static_cast<int32_t>(grey.step[0]),
+                    const_cast<uint8_t*>(grey.ptr<uint8_t>(region.y) + region.x)};
+      errno = 0;
+      zarray_t* detections = apriltag_detector_detect(td, &im);
+      if (detections == nullptr) {
+        return MakeError(ErrorCode::kInternal, "libapriltag detection failed (errno " + std::to_string(errno) + ")");
+      }
+      const size_t first_of_region = out.size();
+      ConvertDetections(detections, Eigen::Vector2d(region.x, region.y), grey, impl_->options, out);
+      apriltag_detections_destroy(detections);
+      // The same tag from an earlier, overlapping region: keep the earlier one.
+      if (regions.size() > 1) {
+        std::vector<TagDetection> kept(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(first_of_region));
+        for (size_t i = first_of_region; i < out.size(); ++i) {
+          bool duplicate = false;
+          for (size_t j = 0; j < first_of_region && !duplicate; ++j) {
+            duplicate = out[j].family == out[i].family && out[j].id == out[i].id &&
+                        (out[j].centre - out[i].centre).norm() < kSameTagPx;
+          }
+          if (!duplicate) kept.push_back(std::move(out[i]));
+        }
+        out = std::move(kept);
+      }
     }
-    out.reserve(static_cast<size_t>(zarray_size(detections)));
-    Eigen::Matrix3d shift = Eigen::Matrix3d::Identity();
-    shift(0, 2) = kPixelCentreShift;
-    shift(1, 2) = kPixelCentreShift;
-    for (int i = 0; i < zarray_size(detections); ++i) {
-      apriltag_detection_t* det = nullptr;
-      zarray_get(detections, i, &det);
-      if (det->decision_margin < impl_->options.min_decision_margin) continue;
-      TagDetection d;
-      d.id = det->id;
-      d.family = det->family->name;
-      d.hamming = det->hamming;
-      d.decision_margin = det->decision_margin;
-      d.centre = Eigen::Vector2d(det->c[0], det->c[1]) + Eigen::Vector2d::Constant(kPixelCentreShift);
-      for (int k = 0; k < 4; ++k) {
-        d.corners[static_cast<size_t>(k)] =
-            Eigen::Vector2d(det->p[k][0], det->p[k][1]) + Eigen::Vector2d::Constant(kPixelCentreShift);
-      }
-      Eigen::Matrix3d h;
-      for (int r = 0; r < 3; ++r) {
-        for (int c = 0; c < 3; ++c) h(r, c) = MATD_EL(det->H, r, c);
-      }
-      h = shift * h;
-      d.homography = h / h(2, 2);
-      if (impl_->options.subpixel_edges &&
-          RefineQuadEdges(grey, det->family->width_at_border, d.corners)) {
-        Eigen::Matrix<double, 2, 4> ideal, refined;
-        ideal << -1, 1, 1, -1, 1, 1, -1, -1;
-        for (int k = 0; k < 4; ++k) refined.col(k) = d.corners[static_cast<size_t>(k)];
-        d.homography = HomographyFromFourPoints(ideal, refined);
-        d.centre = (d.homography * Eigen::Vector3d(0, 0, 1)).hnormalized();
-      }
-      out.push_back(std::move(d));
-    }
-    apriltag_detections_destroy(detections);
   }
   std::sort(out.begin(), out.end(), [](const TagDetection& a, const TagDetection& b) {
     if (a.family != b.family) return a.family < b.family;

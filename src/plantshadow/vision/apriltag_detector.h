@@ -30,6 +30,19 @@
 //   and H is recomputed through the four refined corners (same orientation).
 // - Detections are sorted by (family, id, then x of the centre); a tag seen
 //   twice is reported twice.
+// - Detect(image, request) overrides per call what a caller knows about the
+//   frame (DetectRequest below): the quad decimation (1 finds quads down to
+//   about 11 px, 2 down to about 14 px, at about 3x less CPU) and the regions
+//   of interest to search. A tag whose printed square (quad plus its one-cell
+//   ring) lies inside a region with a few pixels to spare is found with the
+//   corners of a full-frame detection (within 1e-3 px; apriltag_detector_test);
+//   nothing outside every region is reported; a tag across a region's border
+//   may or may not be. A tag found in two overlapping regions is reported
+//   once. Detect(image) is Detect(image, {}).
+// - Speed (bench/sim_benchmark, 1920x1080 frames of the scans on paper-line):
+//   the quad search's cost is dominated by connected components of sensor
+//   noise; min_white_black_diff (below) skips low-contrast tiles, which took
+//   full-frame detection from 38 ms to about 4 ms CPU without losing a tag.
 // - Threads: libapriltag's detector is not reentrant. Detect() holds a mutex,
 //   so calls from several threads are safe but run one at a time; inside one
 //   call libapriltag uses `nthreads` worker threads. Create one detector per
@@ -62,8 +75,20 @@ struct AprilTagDetectorOptions {
   // Gaussian blur sigma (pixels) of the quad-search image; negative sharpens, 0 off.
   double quad_sigma = 0.0;
   int nthreads = 2;
+  // libapriltag's snapping of the quad to gradients; also decides some small
+  // tags (off, 3 of 202 tags with quads of 15..20 px were lost in the scans' frames).
   bool refine_edges = true;
   double decode_sharpening = 0.25;
+  // A 4x4-pixel tile of the quad-search image is thresholded only where its
+  // 3x3-tile neighbourhood spans at least this many grey levels, else it is
+  // left out (libapriltag's qtp.min_white_black_diff, whose own default is 5).
+  // Sensor noise of sigma 2 grey levels (the virtual camera's, and a typical
+  // MJPEG stream's in daylight) spans about 12 over a neighbourhood, so at 5
+  // every flat wall and floor tile becomes a speckle of components and the
+  // search costs 10x more. A printed tag's black-white edge spans far more
+  // (>= 110 in every tag the scans see on paper-line; the test suite detects
+  // a tag of only 40 grey levels of contrast under noise). 0..255.
+  int min_white_black_diff = 20;
   // Detections with a smaller decision margin are dropped (0 keeps all).
   double min_decision_margin = 0.0;
   // Our own sub-pixel edge fit after libapriltag's (vision/edge_refinement.h):
@@ -85,6 +110,20 @@ struct TagDetection {
   Eigen::Matrix3d homography = Eigen::Matrix3d::Identity();
 };
 
+// What one Detect call may override (see the contract above). Name every
+// member in a designated initialiser (GCC 12's -Wmissing-field-initializers):
+//   detector.Detect(frame, {.quad_decimate = 1.0, .regions = {}});
+struct DetectRequest {
+  // Quad search decimation for this call (>= 1); 0 keeps the detector's
+  // options().quad_decimate.
+  double quad_decimate = 0.0;
+  // Pixel rectangles to search, clipped to the image; empty: the whole image.
+  // A region whose clipped part is smaller than 8 x 8 px (no tag fits) is skipped.
+  std::vector<cv::Rect> regions;
+
+  Status Check() const;
+};
+
 class AprilTagDetector {
  public:
   static Result<AprilTagDetector> Create(const AprilTagDetectorOptions& options = {});
@@ -96,6 +135,7 @@ class AprilTagDetector {
   ~AprilTagDetector();
 
   Result<std::vector<TagDetection>> Detect(const cv::Mat& image) const;
+  Result<std::vector<TagDetection>> Detect(const cv::Mat& image, const DetectRequest& request) const;
 
   const AprilTagDetectorOptions& options() const;
 

@@ -200,6 +200,8 @@ TEST(AprilTagDetectorTest, OptionsCheck) {
   EXPECT_FALSE(bad([](auto& x) { x.nthreads = 0; }).ok());
   EXPECT_FALSE(bad([](auto& x) { x.decode_sharpening = -1; }).ok());
   EXPECT_FALSE(bad([](auto& x) { x.min_decision_margin = -1; }).ok());
+  EXPECT_FALSE(bad([](auto& x) { x.min_white_black_diff = -1; }).ok());
+  EXPECT_FALSE(bad([](auto& x) { x.min_white_black_diff = 256; }).ok());
   EXPECT_FALSE(AprilTagDetector::Create(AprilTagDetectorOptions{{"nope"}}).ok());
 }
 
@@ -229,6 +231,127 @@ TEST(AprilTagDetectorTest, MinDecisionMarginFilters) {
   auto det = d->Detect(s.image);
   ASSERT_TRUE(det.ok());
   EXPECT_TRUE(det->empty());
+}
+
+// Sensor noise of sigma `sigma` grey levels, fixed seed.
+void AddNoise(cv::Mat& image, double sigma, int seed) {
+  cv::Mat noise(image.size(), CV_16SC1);
+  cv::RNG rng(static_cast<uint64_t>(seed));
+  rng.fill(noise, cv::RNG::NORMAL, 0, sigma);
+  cv::Mat wide;
+  image.convertTo(wide, CV_16SC1);
+  wide += noise;
+  wide.convertTo(image, CV_8UC1);  // saturates
+}
+
+// A tag of only 40 grey levels of contrast (black 100, white 140) under noise of
+// sigma 2 is still found with the default min_white_black_diff.
+TEST(AprilTagDetectorTest, LowContrastTagUnderNoiseIsFound) {
+  Scene s = MakeScene("tagStandard52h13", 4711, 60, 0.3, 0.1, {150.3, 140.6}, cv::Size(300, 300));
+  s.image.convertTo(s.image, CV_8UC1, 40.0 / 255.0, 100.0);
+  AddNoise(s.image, 2.0, 5);
+  auto det = Detector().Detect(s.image);
+  ASSERT_TRUE(det.ok());
+  ASSERT_EQ(det->size(), 1u);
+  EXPECT_EQ(det->front().id, 4711);
+  EXPECT_LT(MaxCornerError(det->front(), s), 0.3);
+}
+
+// A quad of 11 px: the quad search at decimation 2 sees it 5.5 px across and
+// misses it; a per-call decimation of 1 finds it, and the override does not
+// stick to later calls.
+TEST(AprilTagDetectorTest, PerCallDecimationFindsSmallTags) {
+  Scene s = MakeScene("tagStandard52h13", 321, 11.0, 0.2, 0.0, {60.2, 50.7}, cv::Size(120, 100), 160);
+  ASSERT_EQ(Detector().options().quad_decimate, 2.0);
+  auto coarse = Detector().Detect(s.image);
+  ASSERT_TRUE(coarse.ok());
+  EXPECT_TRUE(coarse->empty());
+  auto fine = Detector().Detect(s.image, DetectRequest{.quad_decimate = 1.0, .regions = {}});
+  ASSERT_TRUE(fine.ok());
+  ASSERT_EQ(fine->size(), 1u);
+  EXPECT_EQ(fine->front().id, 321);
+  EXPECT_LT(MaxCornerError(fine->front(), s), 1.0);
+  auto again = Detector().Detect(s.image);
+  ASSERT_TRUE(again.ok());
+  EXPECT_TRUE(again->empty());
+  EXPECT_EQ(Detector().options().quad_decimate, 2.0);
+}
+
+// Two tags in a noisy frame; regions select which are searched.
+class RegionsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    left_ = MakeScene("tagStandard52h13", 1200, 60, 0.4, 0.1, {160.3, 240.8}, cv::Size(640, 480));
+    right_ = MakeScene("tagStandard52h13", 3400, 80, -0.9, 0.0, {470.6, 230.2}, cv::Size(640, 480));
+    image_ = left_.image.clone();
+    right_.image(cv::Rect(320, 0, 320, 480)).copyTo(image_(cv::Rect(320, 0, 320, 480)));
+    AddNoise(image_, 2.0, 9);
+    auto full = Detector().Detect(image_);
+    ASSERT_TRUE(full.ok());
+    ASSERT_EQ(full->size(), 2u);
+    full_ = *full;
+  }
+  const TagDetection& FullOf(int id) const { return full_[0].id == id ? full_[0] : full_[1]; }
+  static double MaxCornerDifference(const TagDetection& a, const TagDetection& b) {
+    double e = (a.centre - b.centre).norm();
+    for (size_t k = 0; k < 4; ++k) e = std::max(e, (a.corners[k] - b.corners[k]).norm());
+    return e;
+  }
+  Scene left_, right_;
+  cv::Mat image_;
+  std::vector<TagDetection> full_;
+};
+
+TEST_F(RegionsTest, TagInsideIsFoundWithFullFrameCornersTagOutsideIsNot) {
+  // The left tag's printed square spans 100 px (10 of its 6-cell quad's 60 px);
+  // an odd origin, so the region's pixel grid differs from the frame's tiles.
+  for (double decimate : {0.0, 1.0}) {
+    auto det =
+        Detector().Detect(image_, DetectRequest{.quad_decimate = decimate, .regions = {{87, 163, 151, 157}}});
+    ASSERT_TRUE(det.ok()) << det.error().ToString();
+    ASSERT_EQ(det->size(), 1u) << "decimate " << decimate;
+    EXPECT_EQ(det->front().id, 1200);
+    if (decimate == 0.0) {
+      // libapriltag's corners differ in the last bits (its arithmetic runs in the
+      // region's coordinates); the sub-pixel fit on the whole image then agrees.
+      EXPECT_LT(MaxCornerDifference(det->front(), FullOf(1200)), 1e-3);
+    }
+    EXPECT_LT(MaxCornerError(det->front(), left_), 0.1);
+  }
+  // Around nothing.
+  auto none = Detector().Detect(image_, DetectRequest{.quad_decimate = 0.0, .regions = {{250, 20, 100, 100}}});
+  ASSERT_TRUE(none.ok());
+  EXPECT_TRUE(none->empty());
+}
+
+TEST_F(RegionsTest, OverlappingAndClippedRegions) {
+  // Two regions that both hold the left tag, one partly outside the image
+  // (clipped), and one holding the right tag that runs past the image's edge.
+  const DetectRequest request{.regions = {{60, 150, 200, 180}, {-40, 120, 300, 250}, {380, 110, 400, 250}}};
+  auto det = Detector().Detect(image_, request);
+  ASSERT_TRUE(det.ok()) << det.error().ToString();
+  ASSERT_EQ(det->size(), 2u);
+  EXPECT_EQ((*det)[0].id, 1200);
+  EXPECT_EQ((*det)[1].id, 3400);
+  EXPECT_LT(MaxCornerDifference((*det)[0], FullOf(1200)), 1e-3);
+  EXPECT_LT(MaxCornerDifference((*det)[1], FullOf(3400)), 1e-3);
+  // Wholly outside, or too small for any tag: nothing, no error.
+  auto outside =
+      Detector().Detect(image_, DetectRequest{.quad_decimate = 0.0, .regions = {{700, 10, 50, 50}, {150, 230, 6, 6}}});
+  ASSERT_TRUE(outside.ok());
+  EXPECT_TRUE(outside->empty());
+}
+
+TEST_F(RegionsTest, BadRequestsAreRefused) {
+  auto negative = Detector().Detect(image_, DetectRequest{.quad_decimate = 0.0, .regions = {{10, 10, -5, 20}}});
+  ASSERT_FALSE(negative.ok());
+  EXPECT_EQ(negative.error().code, ErrorCode::kInvalidArgument);
+  EXPECT_NE(negative.error().message.find("regions[0]"), std::string::npos) << negative.error().message;
+  for (double bad : {0.5, -1.0, std::nan("")}) {
+    auto r = Detector().Detect(image_, DetectRequest{.quad_decimate = bad, .regions = {}});
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_NE(r.error().message.find("quad_decimate"), std::string::npos);
+  }
 }
 
 }  // namespace
