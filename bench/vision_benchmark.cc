@@ -2,7 +2,10 @@
 // (quads 60..200 px, rotated, tilted), anti-aliased (vision/synthetic_tag.h).
 // Before timing, every configuration must find all six tags with the right
 // ids and corners within 0.3 px of the truth; otherwise the benchmark fails.
-// Also reports the detector's creation time and peak-RSS growth (1 error bit).
+// Configurations: decimation, threads, our sub-pixel fit, libapriltag's own
+// threshold default (min_white_black_diff 5, against our 20), and regions of
+// interest (one 1.6x square around each tag, as a scan that predicts its tags
+// would ask). Also reports the detector's creation time and peak-RSS growth (1 error bit).
 // Usage: vision_benchmark [--json FILE] [benchmark flags]
 #include <sys/resource.h>
 
@@ -10,6 +13,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <random>
@@ -68,10 +72,22 @@ const Frame1080& TestFrame() {
   return frame;
 }
 
+// A square region 1.6x the tag's printed square around each tag.
+DetectRequest RegionsAroundTags() {
+  DetectRequest request;
+  for (const Truth& t : TestFrame().truth) {
+    const Eigen::Vector2d c = t.corners.rowwise().mean();
+    const double half = 0.8 * (10.0 / 6.0) * (t.corners.col(1) - t.corners.col(0)).norm();
+    request.regions.emplace_back(static_cast<int>(c.x() - half), static_cast<int>(c.y() - half),
+                                 static_cast<int>(2 * half), static_cast<int>(2 * half));
+  }
+  return request;
+}
+
 // Checks a detector against the truth; returns the max corner error or -1.
-double CheckDetections(const AprilTagDetector& detector) {
+double CheckDetections(const AprilTagDetector& detector, const DetectRequest& request) {
   const Frame1080& f = TestFrame();
-  auto det = detector.Detect(f.image);
+  auto det = detector.Detect(f.image, request);
   if (!det.ok() || det->size() != f.truth.size()) return -1;
   double max_err = 0;
   for (const auto& t : f.truth) {
@@ -90,13 +106,17 @@ struct Config {
   double decimate;
   int nthreads;
   bool subpixel;
+  int min_white_black_diff;
+  bool regions;
 };
 constexpr Config kConfigs[] = {
-    {"decimate1_threads2", 1.0, 2, true},
-    {"decimate2_threads1", 2.0, 1, true},
-    {"decimate2_threads2", 2.0, 2, true},
-    {"decimate3_threads2", 3.0, 2, true},
-    {"decimate2_threads2_libapriltag_edges_only", 2.0, 2, false},
+    {"decimate1_threads2", 1.0, 2, true, 20, false},
+    {"decimate2_threads1", 2.0, 1, true, 20, false},
+    {"decimate2_threads2", 2.0, 2, true, 20, false},
+    {"decimate3_threads2", 3.0, 2, true, 20, false},
+    {"decimate2_threads2_libapriltag_edges_only", 2.0, 2, false, 20, false},
+    {"decimate2_threads2_libapriltag_threshold_default_5", 2.0, 2, true, 5, false},
+    {"decimate2_threads2_regions_around_tags", 2.0, 2, true, 20, true},
 };
 
 AprilTagDetector& DetectorFor(const Config& c) {
@@ -107,6 +127,7 @@ AprilTagDetector& DetectorFor(const Config& c) {
     o.quad_decimate = c.decimate;
     o.nthreads = c.nthreads;
     o.subpixel_edges = c.subpixel;
+    o.min_white_black_diff = c.min_white_black_diff;
     slot = std::make_unique<AprilTagDetector>(AprilTagDetector::Create(o).value());
   }
   return *slot;
@@ -116,7 +137,8 @@ void BM_Detect1080p(benchmark::State& state) {
   const Config& c = kConfigs[state.range(0)];
   state.SetLabel(c.name);
   AprilTagDetector& detector = DetectorFor(c);
-  const double err = CheckDetections(detector);
+  const DetectRequest request = c.regions ? RegionsAroundTags() : DetectRequest{};
+  const double err = CheckDetections(detector, request);
   state.counters["max_corner_error_px"] = err;
   if (err < 0 || err > 0.3) {
     state.SkipWithError("detections do not match the truth (missing tag or corner error > 0.3 px)");
@@ -124,11 +146,11 @@ void BM_Detect1080p(benchmark::State& state) {
   }
   const cv::Mat& image = TestFrame().image;
   for (auto _ : state) {
-    auto det = detector.Detect(image);
+    auto det = detector.Detect(image, request);
     benchmark::DoNotOptimize(det);
   }
 }
-BENCHMARK(BM_Detect1080p)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Detect1080p)->DenseRange(0, static_cast<int>(std::size(kConfigs)) - 1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 long PeakRssKb() {
   rusage u{};
