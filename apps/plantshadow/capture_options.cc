@@ -1,5 +1,6 @@
 #include "capture_options.h"
 
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 
@@ -87,19 +88,23 @@ int RunCaptureCommand(const Plant& plant, const std::string& plant_yaml, const s
                            (flags.resume.empty() ? std::string(")") : "; the interrupted capture is kept for --resume)");
   auto camera = OpenCamera(plant, options.camera_uri, open);
   if (!camera.ok()) return Fail(camera.error().message + kept);
-  ResumableCaptureOptions resumable;
-  resumable.capture = options;
-  // After the rough scan and every part of the fine scan: what was measured so far.
-  auto checkpoint = [&](const ResumeState& state) {
-    partial.state = state;
+  // After every stage of the scan, and every fine view at most once a second of
+  // wall time: what was measured so far (the state itself is partial.state).
+  auto last_save = std::chrono::steady_clock::now() - std::chrono::hours(1);
+  ScanStage last_stage = partial.state.stage;
+  auto checkpoint = [&](const ScanState& state) {
+    const auto now = std::chrono::steady_clock::now();
+    if (state.stage == last_stage && now - last_save < std::chrono::seconds(1)) return Status::Ok();
+    last_save = now;
+    last_stage = state.stage;
     partial.failure.clear();
     return SavePartialCapture(out, partial);
   };
-  auto capture = RunResumableCapture(plant, **camera, *detector, resumable, partial.state, checkpoint);
+  auto capture = RunCapture(plant, **camera, *detector, options, &partial.state, checkpoint);
   if (!flags.quiet) std::fprintf(stderr, "\n");
   if (!capture.ok()) {
     std::string message = capture.error().message;
-    if (partial.state.rough_done) {
+    if (partial.state.stage != ScanStage::kSearch) {
       partial.failure = message;
       const Status saved = SavePartialCapture(out, partial);
       const std::string file = (out / kPartialCaptureFile).string();

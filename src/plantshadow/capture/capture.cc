@@ -20,14 +20,20 @@ std::string UtcTimestamp() {
 
 Result<CaptureResult> RunCapture(const Plant& plant, PtzCamera& camera, AprilTagDetector& detector,
                                  const CaptureOptions& options) {
+  ScanState state;
+  return RunCapture(plant, camera, detector, options, &state, {});
+}
+
+Result<CaptureResult> RunCapture(const Plant& plant, PtzCamera& camera, AprilTagDetector& detector,
+                                 const CaptureOptions& options, ScanState* state, const ScanCheckpointFn& checkpoint) {
   const CameraProfile profile = options.profile.value_or(DefaultCameraProfile());
   PS_RETURN_IF_ERROR(profile.Check());
   ScanContext ctx{camera, detector, profile.zoom, profile.ApproachCorrection(), plant, options.progress};
   ScanOptions scan = DefaultScanOptions(options.strategy);
   scan.angular_sigma = profile.ReadingSigma();
   scan.seed = options.seed.value_or(plant.simulation ? plant.simulation->seed : 0u);
-  auto observations = RunScan(ctx, scan);
-  if (!observations.ok()) return observations.error().WithContext("scan with " + camera.Describe());
+  auto observations = RunScan(ctx, scan, state, checkpoint);
+  if (!observations.ok()) return observations.error().WithContext("capture with " + camera.Describe());
   auto result = SolveRecorded(plant, *observations, options.method);
   if (!result.ok()) return result.error();
   return result;

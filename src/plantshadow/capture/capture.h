@@ -50,6 +50,15 @@ struct CaptureResult {
 Result<CaptureResult> RunCapture(const Plant& plant, PtzCamera& camera, AprilTagDetector& detector,
                                  const CaptureOptions& options);
 
+// The same capture from `*state` (scan/scan.h ScanState; a fresh one starts from
+// the beginning), with `checkpoint` called after every stage and every fine view
+// of the scan; after an error `*state` holds what was measured so far, for
+// `capture --resume` (resume.h). Errors of the camera come back with the
+// driver's message (camera, step, last reply) prefixed by "capture with
+// <Describe()>: ".
+Result<CaptureResult> RunCapture(const Plant& plant, PtzCamera& camera, AprilTagDetector& detector,
+                                 const CaptureOptions& options, ScanState* state, const ScanCheckpointFn& checkpoint);
+
 // Re-solves recorded observations (`plantshadow solve`).
 Result<CaptureResult> SolveRecorded(const Plant& plant, const Observations& observations, SolveMethod method);
 

@@ -48,12 +48,11 @@ TEST(ResumableCapture, AnInterruptedCaptureKeepsItsMeasurementsAndResumesToTheSa
   ASSERT_TRUE(plant.ok());
   auto sim = OpenCamera(*plant, "", 11u);
   ASSERT_TRUE(sim.ok());
-  ResumableCaptureOptions options;
-  options.tags_per_checkpoint = 3;
-  // The camera dies three moves into the second part of the fine scan.
+  // The camera dies three moves after the first fine view.
   DyingCamera dying(**sim);
-  std::vector<ResumeState> checkpoints;
-  auto failed = RunResumableCapture(*plant, dying, Detector(), options, {}, [&](const ResumeState& s) {
+  std::vector<ScanState> checkpoints;
+  ScanState state;
+  auto failed = RunCapture(*plant, dying, Detector(), {}, &state, [&](const ScanState& s) {
     checkpoints.push_back(s);
     if (checkpoints.size() == 2) dying.Arm(3);
     return Status::Ok();
@@ -61,15 +60,22 @@ TEST(ResumableCapture, AnInterruptedCaptureKeepsItsMeasurementsAndResumesToTheSa
   ASSERT_FALSE(failed.ok());
   EXPECT_EQ(failed.error().code, ErrorCode::kTimeout);
   const std::string& message = failed.error().message;
-  EXPECT_NE(message.find("capture with vapix://op@10.0.0.5:80: fine scan"), std::string::npos) << message;
+  EXPECT_NE(message.find("capture with vapix://op@10.0.0.5:80: "), std::string::npos) << message;
   EXPECT_NE(message.find("ptz.cgi move"), std::string::npos) << message;
   EXPECT_NE(message.find("HTTP 503"), std::string::npos) << message;
-  ASSERT_EQ(checkpoints.size(), 2u) << "the rough scan and the first part of the fine scan";
-  const ResumeState& saved = checkpoints.back();
-  EXPECT_TRUE(saved.rough_done);
+  // The guided search, then one view per checkpoint until the camera died.
+  ASSERT_GE(checkpoints.size(), 3u);
+  EXPECT_EQ(checkpoints[0].stage, ScanStage::kFine);
+  EXPECT_TRUE(checkpoints[0].fine_done_tags.empty());
+  const ScanState& saved = state;  // what the scan had measured when it stopped
+  EXPECT_EQ(saved.stage, ScanStage::kFine);
+  EXPECT_EQ(saved.fine_done_tags, checkpoints.back().fine_done_tags);
   const size_t expected = plant->landmarks.size() + plant->facilities.size();
-  EXPECT_EQ(saved.fine_done_tags.size(), 3u);
+  EXPECT_GT(saved.fine_done_tags.size(), checkpoints[1].fine_done_tags.size());
   EXPECT_LT(saved.fine_done_tags.size(), expected);
+  size_t fine_before = 0;
+  for (const TagObservation& t : saved.observations.tags) fine_before += t.phase == "fine";
+  EXPECT_GT(fine_before, 0u);
 
   // Through the file, as `capture --resume` does.
   PartialCapture partial;
@@ -84,14 +90,29 @@ TEST(ResumableCapture, AnInterruptedCaptureKeepsItsMeasurementsAndResumesToTheSa
   EXPECT_EQ(loaded->state.fine_done_tags, saved.fine_done_tags);
   EXPECT_EQ(loaded->state.observations.tags.size(), saved.observations.tags.size());
 
-  // The camera is back: the capture continues where it stopped.
-  auto resumed = RunResumableCapture(*plant, **sim, Detector(), options, loaded->state, nullptr);
+  EXPECT_EQ(loaded->state.stage, saved.stage);
+
+  // The camera is back: the capture continues where it stopped, without
+  // visiting again what it had done.
+  int resumed_checkpoints = 0;
+  auto resumed = RunCapture(*plant, **sim, Detector(), {}, &loaded->state, [&](const ScanState& s) {
+    if (resumed_checkpoints++ == 0) {
+      EXPECT_GT(s.fine_done_tags.size(), saved.fine_done_tags.size());
+    }
+    return Status::Ok();
+  });
   ASSERT_TRUE(resumed.ok()) << resumed.error().ToString();
   EXPECT_TRUE(resumed->observations.missing_tags.empty());
   std::map<int, int> fine_per_tag;
   for (const TagObservation& t : resumed->observations.tags)
     if (t.phase == "fine") ++fine_per_tag[t.tag_id];
   EXPECT_EQ(fine_per_tag.size(), expected);
+  // What was measured before the camera died is kept as it was.
+  ASSERT_GE(resumed->observations.tags.size(), saved.observations.tags.size());
+  for (size_t i = 0; i < saved.observations.tags.size(); ++i) {
+    EXPECT_EQ(resumed->observations.tags[i].tag_id, saved.observations.tags[i].tag_id);
+    EXPECT_EQ(resumed->observations.tags[i].camera_time, saved.observations.tags[i].camera_time);
+  }
   auto acc = CompareWithTruth(resumed->solution.shadow, plant->simulation);
   ASSERT_TRUE(acc.has_value());
   EXPECT_EQ(acc->facilities.size(), plant->facilities.size());
@@ -112,8 +133,9 @@ TEST(PartialCapture, RoundTripsAndNamesBadFields) {
   p.seed = 12u;
   p.profile_yaml = "model: x\n";
   p.failure = "timeout";
-  p.state.rough_done = true;
+  p.state.stage = ScanStage::kMissingFine;
   p.state.fine_done_tags = {3, 1, 4};
+  p.state.search_tags = {9, 2};
   p.state.observations.plant_name = "demo";
   p.state.observations.strategy = "paper";
   p.state.observations.clock = "wall";
@@ -124,7 +146,8 @@ TEST(PartialCapture, RoundTripsAndNamesBadFields) {
   EXPECT_EQ(back->camera_uri, p.camera_uri);
   EXPECT_EQ(back->seed, p.seed);
   EXPECT_EQ(back->state.fine_done_tags, p.state.fine_done_tags);
-  EXPECT_TRUE(back->state.rough_done);
+  EXPECT_EQ(back->state.stage, ScanStage::kMissingFine);
+  EXPECT_EQ(back->state.search_tags, p.state.search_tags);
   EXPECT_EQ(back->state.observations.strategy, "paper");
 
   std::string bad = PartialCaptureToJson(p);

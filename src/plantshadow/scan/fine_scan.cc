@@ -52,6 +52,78 @@ Status Approach(PtzCamera& camera, const PanTilt& aim, double zoom, double offse
   return camera.WaitUntilIdle(60.0);
 }
 
+// The aim (reported scale) that puts `pixel` of a view aimed at `view` at the image centre.
+PanTilt AimAtPixel(const ScanContext& ctx, const PanTilt& view, const Intrinsics& k, const Eigen::Vector2d& pixel) {
+  return ctx.axes.ReportedFromTrue(PanTiltFromBearing(TrueBearingOfPixel(ctx.axes, view, k, pixel)));
+}
+
+// One fine view led by pending[lead] (the farthest tag not yet in a view) at
+// `zoom`. Candidates are the other free tags the lead's view would show, nearest
+// to its centre first; one joins if the pixel box of the group still fits in the
+// image less the margin and its quad is large enough. The view is then aimed at
+// the box's middle, and every member's pixel is checked again in that view (pan
+// rotates the image near the nadir, so a shift in pixels is not exactly a shift
+// in aim); members that no longer fit are freed again, and if the lead itself
+// would not fit the view stays on the lead alone.
+FineView GroupIntoView(const ScanContext& ctx, const std::vector<const RoughHit*>& pending, size_t lead, double zoom,
+                       const FastFineScanOptions& options, std::vector<bool>* taken) {
+  const double quad = ctx.plant.markers.QuadEdge();
+  const Intrinsics k = ctx.zoom.IntrinsicsAt(zoom);
+  const double half_w = (1.0 - options.view_margin) * k.width / 2.0;
+  const double half_h = (1.0 - options.view_margin) * k.height / 2.0;
+  const Eigen::Vector2d centre(k.cx, k.cy);
+  const PanTilt lead_aim = pending[lead]->aim;
+
+  struct Candidate {
+    size_t index;
+    Eigen::Vector2d pixel;  // in the lead's view
+  };
+  std::vector<Candidate> candidates;
+  for (size_t j = 0; j < pending.size(); ++j) {
+    if (j == lead || (*taken)[j]) continue;
+    Eigen::Vector2d px;
+    if (!PredictPixel(ctx, lead_aim, k, pending[j]->aim, &px)) continue;
+    if (k.fx * quad / std::max(1e-6, pending[j]->distance_estimate) < options.min_quad_px) continue;
+    if ((px - centre).cwiseAbs().x() < 2.0 * half_w && (px - centre).cwiseAbs().y() < 2.0 * half_h)
+      candidates.push_back({j, px});
+  }
+  std::sort(candidates.begin(), candidates.end(), [&](const Candidate& a, const Candidate& b) {
+    return (a.pixel - centre).squaredNorm() < (b.pixel - centre).squaredNorm();
+  });
+  Eigen::Vector2d lo = centre;
+  Eigen::Vector2d hi = centre;
+  std::vector<size_t> members;
+  for (const Candidate& c : candidates) {
+    const Eigen::Vector2d new_lo = lo.cwiseMin(c.pixel);
+    const Eigen::Vector2d new_hi = hi.cwiseMax(c.pixel);
+    if (new_hi.x() - new_lo.x() > 2.0 * half_w || new_hi.y() - new_lo.y() > 2.0 * half_h) continue;
+    lo = new_lo;
+    hi = new_hi;
+    members.push_back(c.index);
+  }
+
+  FineView view;
+  view.zoom = zoom;
+  view.aim = members.empty() ? lead_aim : AimAtPixel(ctx, lead_aim, k, 0.5 * (lo + hi));
+  auto fits = [&](const RoughHit& hit) {
+    Eigen::Vector2d px;
+    return PredictPixel(ctx, view.aim, k, hit.aim, &px) && std::abs(px.x() - k.cx) < half_w &&
+           std::abs(px.y() - k.cy) < half_h;
+  };
+  if (!members.empty() && !fits(*pending[lead])) {
+    view.aim = lead_aim;
+    members.clear();
+  }
+  (*taken)[lead] = true;
+  view.members.push_back(pending[lead]->tag_id);
+  for (size_t j : members) {
+    if (!fits(*pending[j])) continue;
+    (*taken)[j] = true;
+    view.members.push_back(pending[j]->tag_id);
+  }
+  return view;
+}
+
 }  // namespace
 
 Status FastFineScanOptions::Check() const {
@@ -81,7 +153,7 @@ Status PaperFineScanOptions::Check() const {
 }
 
 Result<FineScanResult> FastFineScan(ScanContext& ctx, const std::map<int, RoughHit>& hits,
-                                    const FastFineScanOptions& options) {
+                                    const FastFineScanOptions& options, const FineViewFn& after_view) {
   PS_RETURN_IF_ERROR(options.Check());
   const double start = ctx.camera.clock().Now();
   const double quad = ctx.plant.markers.QuadEdge();
@@ -91,8 +163,9 @@ Result<FineScanResult> FastFineScan(ScanContext& ctx, const std::map<int, RoughH
     return std::clamp(options.target_quad_px * h.distance_estimate / quad, f_min, f_max);
   };
 
-  // Group tags into views: the farthest (most zoom) first, then every other tag
-  // that fits in its view with enough pixels.
+  // Group tags into views: the farthest (most zoom) first, then the nearest
+  // other tags whose predicted pixels still fit, with the view re-aimed at the
+  // middle of the group (GroupIntoView).
   std::vector<const RoughHit*> pending;
   for (const auto& [id, hit] : hits) pending.push_back(&hit);
   std::sort(pending.begin(), pending.end(),
@@ -101,26 +174,8 @@ Result<FineScanResult> FastFineScan(ScanContext& ctx, const std::map<int, RoughH
   std::vector<bool> taken(pending.size(), false);
   for (size_t i = 0; i < pending.size(); ++i) {
     if (taken[i]) continue;
-    taken[i] = true;
-    FineView view;
-    view.aim = pending[i]->aim;
-    const double f = wanted_focal(*pending[i]);
-    view.zoom = ctx.zoom.ZoomForFocalLength(f);
-    view.members.push_back(pending[i]->tag_id);
-    const Intrinsics k = ctx.zoom.IntrinsicsAt(view.zoom);
-    for (size_t j = i + 1; j < pending.size(); ++j) {
-      if (taken[j]) continue;
-      Eigen::Vector2d px;
-      if (!PredictPixel(ctx, view.aim, k, pending[j]->aim, &px)) continue;
-      const double limit = 1.0 - options.view_margin;
-      const bool inside = std::abs(px.x() - k.cx) < limit * k.width / 2.0 && std::abs(px.y() - k.cy) < limit * k.height / 2.0;
-      const double quad_px = k.fx * quad / std::max(1e-6, pending[j]->distance_estimate);
-      if (inside && quad_px >= options.min_quad_px) {
-        taken[j] = true;
-        view.members.push_back(pending[j]->tag_id);
-      }
-    }
-    views.push_back(view);
+    views.push_back(GroupIntoView(ctx, pending, i, ctx.zoom.ZoomForFocalLength(wanted_focal(*pending[i])), options,
+                                  &taken));
   }
 
   auto pos = ctx.camera.GetPosition();
@@ -141,16 +196,18 @@ Result<FineScanResult> FastFineScan(ScanContext& ctx, const std::map<int, RoughH
     if (!detections.ok()) return detections.error().WithContext("fine scan");
     ChargeAnalysisTime(ctx.camera, options.analysis_time_s);
     ++result.views;
+    std::vector<TagObservation> observed;
     for (const TagDetection& det : *detections) {
       if (!ctx.IsExpected(det.id)) {
         result.unknown_tags.insert(det.id);
         continue;
       }
       if (QuadEdgePx(det) < options.min_quad_px) continue;
-      result.observations.push_back(FineObservation(ctx, *frame, det));
+      observed.push_back(FineObservation(ctx, *frame, det));
       seen.insert(det.id);
     }
-    return Status::Ok();
+    result.observations.insert(result.observations.end(), observed.begin(), observed.end());
+    return after_view ? after_view(observed, view.members) : Status::Ok();
   };
   int done = 0;
   for (int idx : order) {
@@ -176,7 +233,7 @@ Result<FineScanResult> FastFineScan(ScanContext& ctx, const std::map<int, RoughH
 }
 
 Result<FineScanResult> PaperFineScan(ScanContext& ctx, const std::map<int, RoughHit>& hits,
-                                     const PaperFineScanOptions& options) {
+                                     const PaperFineScanOptions& options, const FineViewFn& after_view) {
   PS_RETURN_IF_ERROR(options.Check());
   const double start = ctx.camera.clock().Now();
   const double step = DegToRad(options.step_deg);
@@ -221,7 +278,10 @@ Result<FineScanResult> PaperFineScan(ScanContext& ctx, const std::map<int, Rough
       PS_RETURN_IF_ERROR(ctx.camera.MoveAbsolute({set.pan, set.tilt, options.zoom}, options.speed));
       PS_RETURN_IF_ERROR(ctx.camera.WaitUntilIdle(60.0));
     }
-    if (centred && last) result.observations.push_back(*last);
+    std::vector<TagObservation> observed;
+    if (centred && last) observed.push_back(*last);
+    result.observations.insert(result.observations.end(), observed.begin(), observed.end());
+    if (after_view) PS_RETURN_IF_ERROR(after_view(observed, {id}));
     ++done;
     const double elapsed = ctx.camera.clock().Now() - start;
     ctx.Report({"fine", static_cast<int>(result.observations.size()), static_cast<int>(expected.size()), elapsed,

@@ -22,9 +22,13 @@
 //   centre (within half a step); each step is a command, a settle and a frame.
 //
 // Both append TagObservation{phase = "fine"} for every expected tag seen in a
-// final view, and list the tags they could not observe.
+// final view, and list the tags they could not observe. After every view that
+// completes a tag (fast: each view of the tour and each retry; paper: each
+// centred or lost tag) they call `after_view`, if given, with that view's
+// observations and the tags it was meant for; an error it returns ends the scan.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <set>
 #include <vector>
@@ -66,10 +70,13 @@ struct FineScanResult {
   double seconds = 0.0;  // camera time
 };
 
+using FineViewFn =
+    std::function<Status(const std::vector<TagObservation>& observed, const std::vector<int>& view_tags)>;
+
 Result<FineScanResult> FastFineScan(ScanContext& ctx, const std::map<int, RoughHit>& hits,
-                                    const FastFineScanOptions& options);
+                                    const FastFineScanOptions& options, const FineViewFn& after_view = {});
 
 Result<FineScanResult> PaperFineScan(ScanContext& ctx, const std::map<int, RoughHit>& hits,
-                                     const PaperFineScanOptions& options);
+                                     const PaperFineScanOptions& options, const FineViewFn& after_view = {});
 
 }  // namespace plantshadow

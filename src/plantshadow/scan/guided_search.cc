@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "plantshadow/core/log.h"
 #include "plantshadow/core/units.h"
 #include "plantshadow/geometry/adjusted_resection.h"
 #include "plantshadow/scan/view_geometry.h"
@@ -80,6 +81,45 @@ std::vector<LandmarkPrediction> PredictLandmarks(const ScanContext& ctx, const E
 
 }  // namespace
 
+std::optional<MarkPrediction> PredictMarks(const ScanContext& ctx, const std::map<int, RoughHit>& landmark_hits,
+                                           const GuidedSearchOptions& options) {
+  std::vector<LandmarkObservation> landmarks;
+  for (const auto& [id, hit] : landmark_hits) {
+    const Landmark* l = ctx.plant.FindLandmarkByTag(id);
+    if (!l || hit.predicted) continue;
+    LandmarkObservation lo;
+    lo.id = l->id;
+    lo.tag_id = id;
+    lo.position_in_plant = l->position;
+    lo.survey_sigma = Eigen::Vector3d::Constant(std::max(l->survey_sigma, 1e-4));
+    lo.bearing_in_camera =
+        TrueBearingOfPixel(ctx.axes, hit.sighting.reported, hit.sighting.intrinsics, hit.sighting.centre);
+    lo.sigma_pan = lo.sigma_tilt = DegToRad(0.06);  // a rough sighting after a fast move
+    landmarks.push_back(lo);
+  }
+  if (static_cast<int>(landmarks.size()) < options.min_landmarks) return std::nullopt;
+  auto pose = SolveAdjustedResection(landmarks);
+  if (!pose.ok()) {
+    LogDebug("guided search: no rough camera pose: " + pose.error().ToString());
+    return std::nullopt;
+  }
+  MarkPrediction out;
+  out.plant_from_camera = pose->plant_from_camera;
+  const Rigid3d camera_from_plant = Inverse(pose->plant_from_camera);
+  for (const Facility& f : ctx.plant.facilities) {
+    if (!f.expected_plant_from_facility) continue;
+    const Eigen::Vector3d mark = *f.expected_plant_from_facility * f.facility_from_marker.position;
+    const Eigen::Vector3d in_camera = camera_from_plant * mark;
+    RoughHit hit;
+    hit.tag_id = f.tag_id;
+    hit.predicted = true;
+    hit.aim = ctx.axes.ReportedFromTrue(PanTiltFromBearing(in_camera));
+    hit.distance_estimate = in_camera.norm();
+    out.hits[f.tag_id] = hit;
+  }
+  return out;
+}
+
 Status GuidedSearchOptions::Check() const {
   if (!(min_quad_px >= 8.0)) return MakeError(ErrorCode::kInvalidArgument, "guided search: min_quad_px must be >= 8");
   if (!(overlap >= 0.0 && overlap < 0.9) || !(speed > 0.0 && speed <= 1.0) || min_landmarks < 3)
@@ -91,8 +131,10 @@ Result<GuidedSearchResult> GuidedSearch(ScanContext& ctx, const GuidedSearchOpti
   PS_RETURN_IF_ERROR(options.Check());
   GuidedSearchResult result;
   const double start = ctx.camera.clock().Now();
-  if (!ctx.plant.camera.approximate_position || static_cast<int>(ctx.plant.landmarks.size()) < options.min_landmarks)
+  if (!ctx.plant.camera.approximate_position || static_cast<int>(ctx.plant.landmarks.size()) < options.min_landmarks) {
+    LogDebug("guided search: no approximate camera position or too few landmarks; scanning blind");
     return result;
+  }
   const Eigen::Vector3d camera = *ctx.plant.camera.approximate_position;
   std::vector<LandmarkPrediction> predictions = PredictLandmarks(ctx, camera, options);
   Searcher searcher(ctx, options, result);
@@ -116,6 +158,7 @@ Result<GuidedSearchResult> GuidedSearch(ScanContext& ctx, const GuidedSearchOpti
     }
   }
   if (!gamma) {
+    LogDebug("guided search: no landmark on the first ring; scanning blind");
     result.seconds = ctx.camera.clock().Now() - start;
     return result;
   }
@@ -139,37 +182,13 @@ Result<GuidedSearchResult> GuidedSearch(ScanContext& ctx, const GuidedSearchOpti
               ctx.camera.clock().Now() - start, -1.0});
 
   // 3. The rough camera pose, then every expected mark's direction.
-  std::vector<LandmarkObservation> landmarks;
-  for (const auto& [id, hit] : result.hits) {
-    const Landmark* l = ctx.plant.FindLandmarkByTag(id);
-    LandmarkObservation lo;
-    lo.id = l->id;
-    lo.tag_id = id;
-    lo.position_in_plant = l->position;
-    lo.survey_sigma = Eigen::Vector3d::Constant(std::max(l->survey_sigma, 1e-4));
-    lo.bearing_in_camera =
-        TrueBearingOfPixel(ctx.axes, hit.sighting.reported, hit.sighting.intrinsics, hit.sighting.centre);
-    lo.sigma_pan = lo.sigma_tilt = DegToRad(0.06);  // a rough sighting after a fast move
-    landmarks.push_back(lo);
-  }
-  if (static_cast<int>(landmarks.size()) >= options.min_landmarks) {
-    auto pose = SolveAdjustedResection(landmarks);
-    if (pose.ok()) {
-      result.pose_known = true;
-      result.plant_from_camera = pose->plant_from_camera;
-      const Rigid3d camera_from_plant = Inverse(pose->plant_from_camera);
-      for (const Facility& f : ctx.plant.facilities) {
-        if (!f.expected_plant_from_facility) continue;
-        const Eigen::Vector3d mark = *f.expected_plant_from_facility * f.facility_from_marker.position;
-        const Eigen::Vector3d in_camera = camera_from_plant * mark;
-        RoughHit hit;
-        hit.tag_id = f.tag_id;
-        hit.predicted = true;
-        hit.aim = ctx.axes.ReportedFromTrue(PanTiltFromBearing(in_camera));
-        hit.distance_estimate = in_camera.norm();
-        result.hits[f.tag_id] = hit;
-      }
-    }
+  LogDebug("guided search: " + std::to_string(result.hits.size()) + " of " +
+           std::to_string(ctx.plant.landmarks.size()) + " landmarks seen in " + std::to_string(result.views) +
+           " views");
+  if (auto prediction = PredictMarks(ctx, result.hits, options)) {
+    result.pose_known = true;
+    result.plant_from_camera = prediction->plant_from_camera;
+    for (const auto& [id, hit] : prediction->hits) result.hits[id] = hit;
   }
   result.seconds = ctx.camera.clock().Now() - start;
   return result;

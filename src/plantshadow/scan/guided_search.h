@@ -20,6 +20,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <set>
 
 #include "plantshadow/core/error.h"
@@ -47,5 +48,17 @@ struct GuidedSearchResult {
 };
 
 Result<GuidedSearchResult> GuidedSearch(ScanContext& ctx, const GuidedSearchOptions& options);
+
+// Step 3 alone: the rough camera pose from landmark sightings (hits keyed by tag
+// id; predicted hits and tags that are not landmarks are ignored) and every
+// expected mark's predicted aim. Deterministic in its input, so a resumed scan
+// (scan.h, ScanState) gets the same aims from the recorded sightings. nullopt
+// with fewer than `min_landmarks` sightings or when the resection fails.
+struct MarkPrediction {
+  Rigid3d plant_from_camera;
+  std::map<int, RoughHit> hits;  // predicted = true
+};
+std::optional<MarkPrediction> PredictMarks(const ScanContext& ctx, const std::map<int, RoughHit>& landmark_hits,
+                                           const GuidedSearchOptions& options);
 
 }  // namespace plantshadow
