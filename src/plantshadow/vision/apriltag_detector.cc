@@ -26,6 +26,14 @@ constexpr int kMinRegionPx = 8;
 // Two detections of one id closer than this are one tag seen from two regions.
 constexpr double kSameTagPx = 1.0;
 
+// Pixels of the full image per threshold tile of libapriltag 3.3's quad search:
+// tiles are 4 px of the decimated image; decimation 1.5 maps 3 px to 2, any
+// other factor is truncated to an integer (image_u8_decimate).
+int TileGridPx(double decimate) {
+  if (decimate == 1.5) return 12;
+  return 4 * std::max(1, static_cast<int>(decimate));
+}
+
 // libapriltag's detections of an image whose pixel (0, 0) is pixel `offset` of
 // `grey`, in our types and pixel convention, appended to `out`.
 void ConvertDetections(zarray_t* detections, const Eigen::Vector2d& offset, const cv::Mat& grey,
@@ -202,14 +210,22 @@ Result<std::vector<TagDetection>> AprilTagDetector::Detect(const cv::Mat& image,
   } else {
     grey = image;  // no copy
   }
+  const double decimate = request.quad_decimate > 0.0 ? request.quad_decimate : impl_->options.quad_decimate;
   const cv::Rect whole(0, 0, grey.cols, grey.rows);
   std::vector<cv::Rect> regions;
   if (request.regions.empty()) {
     regions.push_back(whole);
   } else {
+    const int grid = TileGridPx(decimate);
     for (const cv::Rect& r : request.regions) {
-      const cv::Rect clipped = r & whole;
-      if (clipped.width >= kMinRegionPx && clipped.height >= kMinRegionPx) regions.push_back(clipped);
+      cv::Rect clipped = r & whole;
+      if (clipped.width < kMinRegionPx || clipped.height < kMinRegionPx) continue;
+      // Widen the origin onto the full frame's tile grid: libapriltag then sees
+      // the tag's pixels in the same decimation phase and threshold tiles as in
+      // a full-frame detection, and fits the same quad.
+      const int x0 = clipped.x / grid * grid, y0 = clipped.y / grid * grid;
+      clipped = cv::Rect(x0, y0, clipped.x + clipped.width - x0, clipped.y + clipped.height - y0);
+      regions.push_back(clipped);
     }
   }
 
@@ -217,8 +233,7 @@ Result<std::vector<TagDetection>> AprilTagDetector::Detect(const cv::Mat& image,
   {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     apriltag_detector_t* td = impl_->detector;
-    td->quad_decimate =
-        static_cast<float>(request.quad_decimate > 0.0 ? request.quad_decimate : impl_->options.quad_decimate);
+    td->quad_decimate = static_cast<float>(decimate);
     for (const cv::Rect& region : regions) {
       // A view into the grey image (same stride): no copy.
       // libapriltag reads, never writes, the input image; its API is not const-correct.

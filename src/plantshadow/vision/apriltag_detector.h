@@ -33,12 +33,15 @@
 // - Detect(image, request) overrides per call what a caller knows about the
 //   frame (DetectRequest below): the quad decimation (1 finds quads down to
 //   about 11 px, 2 down to about 14 px, at about 3x less CPU) and the regions
-//   of interest to search. A tag whose printed square (quad plus its one-cell
-//   ring) lies inside a region with a few pixels to spare is found with the
-//   corners of a full-frame detection (within 1e-3 px; apriltag_detector_test);
-//   nothing outside every region is reported; a tag across a region's border
-//   may or may not be. A tag found in two overlapping regions is reported
-//   once. Detect(image) is Detect(image, {}).
+//   of interest to search. A tag whose printed square's bounding box lies
+//   inside a region with two threshold tiles (8 x decimation px) to spare is
+//   found as in a full-frame detection, with the same corners up to small
+//   differences of libapriltag's quad fit (in the 202 tags of the paper-line
+//   scans' frames: median 5e-7 px, max 0.004 px, on quads of 21 px; up to
+//   0.05 px on small blurred quads, apriltag_detector_test). Nothing outside
+//   every region is reported; a tag across a region's border may or may not
+//   be. A tag found in two overlapping regions is reported once.
+//   Detect(image) is Detect(image, {}).
 // - Speed (bench/sim_benchmark, 1920x1080 frames of the scans on paper-line):
 //   the quad search's cost is dominated by connected components of sensor
 //   noise; min_white_black_diff (below) skips low-contrast tiles, which took
@@ -118,7 +121,10 @@ struct DetectRequest {
   // options().quad_decimate.
   double quad_decimate = 0.0;
   // Pixel rectangles to search, clipped to the image; empty: the whole image.
-  // A region whose clipped part is smaller than 8 x 8 px (no tag fits) is skipped.
+  // A region whose clipped part is smaller than 8 x 8 px (no tag fits) is
+  // skipped. Each region's top-left corner is moved up and left onto the quad
+  // search's tile grid (a multiple of 4 x decimation px, at most that much),
+  // so a tag inside is seen exactly as in a full-frame detection.
   std::vector<cv::Rect> regions;
 
   Status Check() const;

@@ -314,7 +314,7 @@ TEST_F(RegionsTest, TagInsideIsFoundWithFullFrameCornersTagOutsideIsNot) {
     if (decimate == 0.0) {
       // libapriltag's corners differ in the last bits (its arithmetic runs in the
       // region's coordinates); the sub-pixel fit on the whole image then agrees.
-      EXPECT_LT(MaxCornerDifference(det->front(), FullOf(1200)), 1e-3);
+      EXPECT_LT(MaxCornerDifference(det->front(), FullOf(1200)), 1e-4);
     }
     EXPECT_LT(MaxCornerError(det->front(), left_), 0.1);
   }
@@ -322,6 +322,41 @@ TEST_F(RegionsTest, TagInsideIsFoundWithFullFrameCornersTagOutsideIsNot) {
   auto none = Detector().Detect(image_, DetectRequest{.quad_decimate = 0.0, .regions = {{250, 20, 100, 100}}});
   ASSERT_TRUE(none.ok());
   EXPECT_TRUE(none->empty());
+}
+
+// Small blurred tags (quads of 19..23 px): libapriltag's quad fit in a region
+// can differ slightly from the full frame's (its clusters depend on the
+// region's pixel layout), so the refined corners agree to 0.05 px here (the
+// worst measured 0.042 px), not to rounding as for the larger tags above.
+TEST(AprilTagDetectorRegionsTest, SmallBlurredTagsKeepTheirFullFrameCorners) {
+  cv::Mat image(400, 640, CV_8UC1, cv::Scalar(150));
+  std::vector<Scene> tags;
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector2d centre(50.0 + 75.0 * i + 0.13 * i, 120.0 + 150.0 * (i % 2) + 0.29 * i);
+    tags.push_back(MakeScene("tagStandard52h13", 500 + 37 * i, 19.0 + 0.6 * i, 0.3 * i, 0.05 * (i % 3), centre,
+                             image.size(), 150));
+    const cv::Rect box(static_cast<int>(centre.x()) - 20, static_cast<int>(centre.y()) - 20, 40, 40);
+    tags.back().image(box).copyTo(image(box));
+  }
+  cv::GaussianBlur(image, image, cv::Size(0, 0), 0.8);
+  AddNoise(image, 2.0, 13);
+  auto full = Detector().Detect(image);
+  ASSERT_TRUE(full.ok());
+  ASSERT_GE(full->size(), 4u);  // not all: some are at the detector's limit (5 of 8 found)
+  for (const TagDetection& f : *full) {
+    // The printed square with two tiles (16 px at decimation 2) to spare, at an
+    // odd origin off the tile grid.
+    const int half = static_cast<int>((10.0 / 6.0) * (f.corners[1] - f.corners[0]).norm() / 2.0) + 16 + 3;
+    const cv::Rect region(static_cast<int>(f.centre.x()) - half + 3, static_cast<int>(f.centre.y()) - half + 1,
+                          2 * half, 2 * half);
+    auto det = Detector().Detect(image, DetectRequest{.quad_decimate = 0.0, .regions = {region}});
+    ASSERT_TRUE(det.ok());
+    ASSERT_EQ(det->size(), 1u) << "tag " << f.id;
+    EXPECT_EQ(det->front().id, f.id);
+    double diff = (det->front().centre - f.centre).norm();
+    for (size_t k = 0; k < 4; ++k) diff = std::max(diff, (det->front().corners[k] - f.corners[k]).norm());
+    EXPECT_LT(diff, 0.05) << "tag " << f.id;
+  }
 }
 
 TEST_F(RegionsTest, OverlappingAndClippedRegions) {
@@ -333,8 +368,8 @@ TEST_F(RegionsTest, OverlappingAndClippedRegions) {
   ASSERT_EQ(det->size(), 2u);
   EXPECT_EQ((*det)[0].id, 1200);
   EXPECT_EQ((*det)[1].id, 3400);
-  EXPECT_LT(MaxCornerDifference((*det)[0], FullOf(1200)), 1e-3);
-  EXPECT_LT(MaxCornerDifference((*det)[1], FullOf(3400)), 1e-3);
+  EXPECT_LT(MaxCornerDifference((*det)[0], FullOf(1200)), 1e-4);
+  EXPECT_LT(MaxCornerDifference((*det)[1], FullOf(3400)), 1e-4);
   // Wholly outside, or too small for any tag: nothing, no error.
   auto outside =
       Detector().Detect(image_, DetectRequest{.quad_decimate = 0.0, .regions = {{700, 10, 50, 50}, {150, 230, 6, 6}}});
