@@ -85,12 +85,13 @@ struct AprilTagDetectorOptions {
   // A 4x4-pixel tile of the quad-search image is thresholded only where its
   // 3x3-tile neighbourhood spans at least this many grey levels, else it is
   // left out (libapriltag's qtp.min_white_black_diff, whose own default is 5).
-  // Sensor noise of sigma 2 grey levels (the virtual camera's, and a typical
-  // MJPEG stream's in daylight) spans about 12 over a neighbourhood, so at 5
-  // every flat wall and floor tile becomes a speckle of components and the
-  // search costs 10x more. A printed tag's black-white edge spans far more
-  // (>= 110 in every tag the scans see on paper-line; the test suite detects
-  // a tag of only 40 grey levels of contrast under noise). 0..255.
+  // Sensor noise of sigma 2 grey levels (the virtual camera's) spans about 12
+  // over a neighbourhood, so at 5 every flat wall and floor tile becomes a
+  // speckle of components and the search costs 10x more (a noisier real camera
+  // costs more time again, but finds the same tags). A printed tag's
+  // black-white edge spans far more (no tag the scans see on paper-line is lost
+  // even at 110; the test suite detects a tag of only 40 grey levels of
+  // contrast under noise). 0..255.
   int min_white_black_diff = 20;
   // Detections with a smaller decision margin are dropped (0 keeps all).
   double min_decision_margin = 0.0;
@@ -124,7 +125,7 @@ struct DetectRequest {
   // A region whose clipped part is smaller than 8 x 8 px (no tag fits) is
   // skipped. Each region's top-left corner is moved up and left onto the quad
   // search's tile grid (a multiple of 4 x decimation px, at most that much),
-  // so a tag inside is seen exactly as in a full-frame detection.
+  // so libapriltag samples and tiles a tag inside as in the full frame.
   std::vector<cv::Rect> regions;
 
   Status Check() const;
