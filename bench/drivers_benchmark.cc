@@ -1,13 +1,11 @@
 // Per-move overhead of the real camera drivers over the protocol emulator on loopback:
 // one move = MoveAbsolute + WaitUntilIdle (position readback until at rest) +
-// GrabFrame (newest frame after rest, JPEG-decoded 1920x1080). The emulator serves an
-// instantaneous camera (no simulated motion time, a fixed textured frame, so neither
-// camera time nor rendering is counted: the figure is the drivers' own overhead plus
-// HTTP on loopback). Modes: VAPIX with the MJPEG stream (25 fps), VAPIX with
-// snapshots, ONVIF (snapshots). Digest authentication on. The emulator pushes a move's new
-// frame on the stream at once (CameraEmulatorOptions::push_frame_at_rest); the mode
-// vapix-stream-ticks shows the stream at its plain 25 fps ticks (reported, no floor: the
-// wait for the next frame tick is the camera's frame period, not driver overhead).
+// GrabFrame (a snapshot requested after rest, JPEG-decoded 1920x1080). The emulator
+// serves an instantaneous camera (no simulated motion time, a fixed textured frame, so
+// neither camera time nor rendering is counted: the figure is the drivers' own overhead
+// plus HTTP on loopback). Modes: VAPIX, VAPIX with the live-view MJPEG reader running
+// beside it (25 fps, never used for the measured frame: vapix_camera.h), ONVIF.
+// Digest authentication on.
 // Self-check first (exit 1): every move's reported position equals the commanded one
 // within 1e-4 deg and the frame equals the served image (mean |diff| < 1.5 grey levels).
 // Floor (exit 1 unless --no-floors): median per-move wall time <= 20 ms (issue 5), net of
@@ -96,12 +94,11 @@ int main(int argc, char** argv) {
   InstantCamera camera;
   nlohmann::json results = nlohmann::json::object();
   bool ok = true;
-  for (const std::string mode : {"vapix-stream", "vapix-stream-ticks", "vapix-snapshot", "onvif-snapshot"}) {
+  for (const std::string mode : {"vapix", "vapix-with-stream-reader", "onvif"}) {
     CameraEmulatorOptions options;
     options.protocol = mode.rfind("vapix", 0) == 0 ? CameraEmulatorOptions::Protocol::kVapix
                                                     : CameraEmulatorOptions::Protocol::kOnvif;
     options.time_scale = 0;
-    options.push_frame_at_rest = mode != "vapix-stream-ticks";
     options.user = "bench";
     options.password = "bench-pw";
     auto emulator = CameraEmulator::Start(camera, options);
@@ -114,7 +111,7 @@ int main(int argc, char** argv) {
       VapixOptions v;
       v.poll_interval_s = 0.001;
       v.settle_delay_s = 0;
-      v.use_stream = mode.rfind("vapix-stream", 0) == 0;
+      v.use_stream = mode == "vapix-with-stream-reader";
       auto d = std::make_unique<VapixCamera>("127.0.0.1", (*emulator)->port(), "bench", "bench-pw", v);
       const Status c = d->Connect();
       if (!c.ok()) { std::cerr << c.error().ToString() << "\n"; return 1; }
@@ -170,12 +167,12 @@ int main(int argc, char** argv) {
                      {"wall_median_ms", Quantile(wall_ms, 0.5)}, {"wall_p90_ms", Quantile(wall_ms, 0.9)},
                      {"command_median_ms", Quantile(move_ms, 0.5)}, {"settle_median_ms", Quantile(wait_ms, 0.5)},
                      {"frame_median_ms", Quantile(grab_ms, 0.5)}, {"moves", wall_ms.size()},
-                     {"floor_ms", mode == "vapix-stream-ticks" ? nlohmann::json(nullptr) : nlohmann::json(20.0)}};
+                     {"floor_ms", 20.0}};
     std::cout << mode << ": per-move driver overhead median " << median << " ms (wall incl. emulator encoding "
               << Quantile(wall_ms, 0.5) << " ms, p90 " << Quantile(wall_ms, 0.9)
               << " ms (command " << Quantile(move_ms, 0.5) << ", settle " << Quantile(wait_ms, 0.5) << ", frame "
-              << Quantile(grab_ms, 0.5) << (mode == "vapix-stream-ticks" ? "; no floor)\n" : "; floor 20 ms)\n");
-    if (median > 20.0 && mode != "vapix-stream-ticks") ok = false;
+              << Quantile(grab_ms, 0.5) << "; floor 20 ms)\n";
+    if (median > 20.0) ok = false;
   }
   if (!json_path.empty()) std::ofstream(json_path) << results.dump(2) << "\n";
   if (!ok && !no_floors) {

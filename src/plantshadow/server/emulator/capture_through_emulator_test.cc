@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "plantshadow/camera/camera_uri.h"
 #include "plantshadow/camera/sim/sim_ptz_camera.h"
@@ -61,12 +62,46 @@ std::string Uri(const char* scheme, const CameraEmulator& emulator) {
   return std::string(scheme) + "://" + kUser + "@127.0.0.1:" + std::to_string(emulator.port());
 }
 
+// The virtual camera with each frame passed through the JPEG encoding the emulator
+// applies (same quality, same codec) and the drivers' grey decoding: the direct
+// capture sees the very pixels the drivers see. Without it the comparison also
+// measures JPEG noise: it moves rough-scan tag centres by up to 0.07 px, which can
+// flip a fine view's aim by one 0.01 deg step and with it the virtual camera's error
+// for that move (seen with -O2: one facility 0.8 mm / 0.10 deg off, in every
+// protocol alike), which says nothing about the drivers.
+class JpegRoundTrip final : public PtzCamera {
+ public:
+  explicit JpegRoundTrip(std::unique_ptr<PtzCamera> camera) : camera_(std::move(camera)) {}
+  Status MoveAbsolute(const PtzPosition& target, double speed) override { return camera_->MoveAbsolute(target, speed); }
+  Status WaitUntilIdle(double timeout_s) override { return camera_->WaitUntilIdle(timeout_s); }
+  Result<PtzPosition> GetPosition() override { return camera_->GetPosition(); }
+  Result<PtzLimits> GetLimits() override { return camera_->GetLimits(); }
+  Result<Frame> GrabFrame() override {
+    auto frame = camera_->GrabFrame();
+    if (!frame.ok()) return frame;
+    std::vector<unsigned char> bytes;
+    PS_CHECK(cv::imencode(".jpg", frame->image, bytes, {cv::IMWRITE_JPEG_QUALITY, CameraEmulatorOptions{}.jpeg_quality}),
+             "JPEG encoding");
+    frame->image = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
+    return frame;
+  }
+  Clock& clock() override { return camera_->clock(); }
+  std::string Describe() const override { return camera_->Describe(); }
+
+ private:
+  std::unique_ptr<PtzCamera> camera_;
+};
+
 const CaptureResult& DirectCapture() {
   static const CaptureResult result = [] {
     const Plant plant = PaperLine();
-    auto camera = OpenCamera(plant, "sim:", kSeed);
-    PS_CHECK(camera.ok(), "sim camera");
-    auto capture = RunCapture(plant, **camera, Detector(), {});
+    auto sim = OpenCamera(plant, "sim:", kSeed);
+    PS_CHECK(sim.ok(), "sim camera");
+    JpegRoundTrip camera(std::move(sim).value());
+    // The emulator takes one frame when it starts (its first stream frame): the
+    // same here, so both virtual cameras have the same history.
+    PS_CHECK(camera.GrabFrame().ok(), "sim frame");
+    auto capture = RunCapture(plant, camera, Detector(), {});
     PS_CHECK(capture.ok(), capture.ok() ? "" : capture.error().ToString());
     return *capture;
   }();
