@@ -4,7 +4,9 @@
 # middle, a conveyor along the south wall, assembly, quality check and packing in
 # the east, outgoing racks in the south-east. The planned layout is in
 # `expected_pose`; the true layout (simulation) differs by millimetres to a few
-# centimetres, and the tool trolley TC1 was moved since the plan.
+# centimetres, and the tool trolley TC1 was moved since the plan. Every mark
+# sits where the camera sees it past the columns (`plantshadow plant check`
+# warns about a hidden tag).
 # Lengths in metres, angles in degrees (docs/plant-file.md).
 name: Learning factory assembly area
 hall:
@@ -40,7 +42,7 @@ facilities:
     name: Goods-in rack 1
     kind: rack
     tag_id: 20
-    marker: {x: -1.0, y: 0.3, z: 2.5, yaw_deg: 0}
+    marker: {x: 1.08, y: 0.47, z: 2.5, yaw_deg: 0}
     box: {size: [2.7, 1.1, 2.5], origin: [0, 0, 0]}
     stations:
       - {id: RK1-pick, kind: source, x: 0, y: -1.1, yaw_deg: 90}
@@ -74,7 +76,7 @@ facilities:
     name: Pre-assembly table 1
     kind: table
     tag_id: 24
-    marker: {x: 0.5, y: 0.2, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.13, y: 0.32, z: 0.9, yaw_deg: 0}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 3.0, y: 3.0, yaw_deg: 0}
   - id: WT2
@@ -88,7 +90,7 @@ facilities:
     name: Pre-assembly table 3
     kind: table
     tag_id: 26
-    marker: {x: 0.5, y: 0.2, z: 0.9, yaw_deg: 0}
+    marker: {x: 0.24, y: 0.03, z: 0.9, yaw_deg: 0}
     box: {size: [1.6, 0.8, 0.9], origin: [0, 0, 0]}
     expected_pose: {x: 6.0, y: 3.0, yaw_deg: 90}
   - id: WT4
@@ -122,7 +124,7 @@ facilities:
     name: Roller conveyor (east)
     kind: conveyor
     tag_id: 30
-    marker: {x: 0.3, y: 0.0, z: 0.85, yaw_deg: 0}
+    marker: {x: 1.13, y: -0.22, z: 0.85, yaw_deg: 0}
     box: {size: [3.0, 0.6, 0.85], origin: [1.5, 0, 0]}
     expected_pose: {x: 19.5, y: 3.5, yaw_deg: 90}
   - id: PR1
@@ -181,7 +183,7 @@ facilities:
     name: Outgoing goods rack
     kind: rack
     tag_id: 37
-    marker: {x: 1.0, y: -0.3, z: 2.5, yaw_deg: 0}
+    marker: {x: 1.08, y: 0.04, z: 2.5, yaw_deg: 0}
     box: {size: [2.7, 1.1, 2.5], origin: [0, 0, 0]}
     stations:
       - {id: RK3-drop, kind: target, x: 0, y: 1.2, yaw_deg: -90}

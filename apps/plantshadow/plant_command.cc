@@ -1,9 +1,11 @@
 // `plantshadow plant check FILE [--show]`: validates a plant file (syntax,
 // schema, ids, tags, scene sanity; plant/plant_file.h) and prints "ok" or the
-// first error; exit 1 on error.
+// first error; exit 1 on error. Tags hidden from the camera's approximate
+// position at the planned layout are listed as warnings (plant/line_of_sight.h).
 #include <iostream>
 
 #include "command.h"
+#include "plantshadow/plant/line_of_sight.h"
 #include "plantshadow/plant/plant_file.h"
 
 namespace plantshadow::cli {
@@ -27,6 +29,8 @@ RunFn SetupPlant(CLI::App& sub) {
       return 1;
     }
     if (*show) PrintPlantSummary(*plant, std::cout);
+    // Valid, but a tag the camera cannot see from where it hangs cannot be measured.
+    for (const std::string& hidden : HiddenTags(*plant)) std::cout << "warning: " << hidden << "\n";
     std::cout << "ok\n";
     return 0;
   };

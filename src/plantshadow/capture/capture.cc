@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <ctime>
+#include <set>
 
 #include "plantshadow/export/exporter.h"
 #include "plantshadow/survey/plan_svg.h"
@@ -46,8 +47,12 @@ Result<CaptureResult> SolveRecorded(const Plant& plant, const Observations& obse
   if (!solution.ok()) return solution.error();
   CaptureResult result{observations, *solution, ""};
   result.solution.shadow.captured_at = UtcTimestamp();
+  const std::set<int> hidden(observations.hidden_tags.begin(), observations.hidden_tags.end());
   for (int id : observations.missing_tags)
-    result.solution.messages.push_back("tag " + std::to_string(id) + " was not found");
+    result.solution.messages.push_back(
+        "tag " + std::to_string(id) + " was not found" +
+        (hidden.count(id) ? " (at the planned layout it is hidden from the camera: see `plantshadow plant check`)"
+                          : ""));
   for (int id : observations.unknown_tags)
     result.solution.messages.push_back("tag " + std::to_string(id) + " was seen but is in no list of the plant");
   result.report_json = ReportJson(plant, observations, result.solution.shadow, result.solution.messages);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "plantshadow/core/log.h"
 #include "plantshadow/core/units.h"
 #include "plantshadow/scan/view_geometry.h"
 #include "plantshadow/scan/visit_order.h"
@@ -220,6 +221,10 @@ Result<FineScanResult> FastFineScan(ScanContext& ctx, const std::map<int, RoughH
   // One retry for a tag missing from its view: alone, at half the zoom's focal length.
   for (const auto& [id, hit] : hits) {
     if (seen.count(id)) continue;
+    LogDebug("fine scan: tag " + std::to_string(id) + " not in its view" + (hit.predicted ? " (predicted)" : "") +
+             ", distance " + std::to_string(hit.distance_estimate) + " m, aim " +
+             std::to_string(RadToDeg(hit.aim.pan)) + " " + std::to_string(RadToDeg(hit.aim.tilt)) +
+             "; retrying at half the zoom");
     FineView retry;
     retry.aim = hit.aim;
     retry.zoom = ctx.zoom.ZoomForFocalLength(std::max(f_min, 0.5 * wanted_focal(hit)));

@@ -6,6 +6,7 @@
 #include "plantshadow/core/log.h"
 #include "plantshadow/core/units.h"
 #include "plantshadow/geometry/adjusted_resection.h"
+#include "plantshadow/plant/line_of_sight.h"
 #include "plantshadow/scan/view_geometry.h"
 
 namespace plantshadow {
@@ -109,6 +110,10 @@ std::optional<MarkPrediction> PredictMarks(const ScanContext& ctx, const std::ma
   for (const Facility& f : ctx.plant.facilities) {
     if (!f.expected_plant_from_facility) continue;
     const Eigen::Vector3d mark = *f.expected_plant_from_facility * f.facility_from_marker.position;
+    if (auto blocker = BlockerOfSight(ctx.plant, out.plant_from_camera.translation, mark, &f)) {
+      out.hidden[f.tag_id] = "the mark of " + f.id + " is hidden from the camera by " + *blocker;
+      continue;
+    }
     const Eigen::Vector3d in_camera = camera_from_plant * mark;
     RoughHit hit;
     hit.tag_id = f.tag_id;

@@ -51,12 +51,16 @@ Result<GuidedSearchResult> GuidedSearch(ScanContext& ctx, const GuidedSearchOpti
 
 // Step 3 alone: the rough camera pose from landmark sightings (hits keyed by tag
 // id; predicted hits and tags that are not landmarks are ignored) and every
-// expected mark's predicted aim. Deterministic in its input, so a resumed scan
+// expected mark's predicted aim, except for marks hidden at the planned layout.
+// Deterministic in its input, so a resumed scan
 // (scan.h, ScanState) gets the same aims from the recorded sightings. nullopt
 // with fewer than `min_landmarks` sightings or when the resection fails.
 struct MarkPrediction {
   Rigid3d plant_from_camera;
   std::map<int, RoughHit> hits;  // predicted = true
+  // Marks a column or another facility hides from that camera position at the
+  // planned layout (plant/line_of_sight.h), tag -> why, for people; not in `hits`.
+  std::map<int, std::string> hidden;
 };
 std::optional<MarkPrediction> PredictMarks(const ScanContext& ctx, const std::map<int, RoughHit>& landmark_hits,
                                            const GuidedSearchOptions& options);

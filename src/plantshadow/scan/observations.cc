@@ -68,6 +68,7 @@ std::string ObservationsToJson(const Observations& obs) {
   j["tags"] = tags;
   j["unknown_tags"] = obs.unknown_tags;
   j["missing_tags"] = obs.missing_tags;
+  j["hidden_tags"] = obs.hidden_tags;
   // Full precision: a re-solve must reproduce the capture bit for bit.
   return j.dump(1) + "\n";
 }
@@ -138,6 +139,7 @@ Result<Observations> ObservationsFromJson(const std::string& text, const std::st
   }
   obs.unknown_tags = ReadIntList(r, j, "$", "unknown_tags");
   obs.missing_tags = ReadIntList(r, j, "$", "missing_tags");
+  if (j.contains("hidden_tags")) obs.hidden_tags = ReadIntList(r, j, "$", "hidden_tags");  // optional (added in v1.1)
   if (r.error()) return *r.error();
   return obs;
 }

@@ -46,6 +46,9 @@ struct Observations {
   std::vector<TagObservation> tags;  // fine observations (and rough ones, phase "rough")
   std::vector<int> unknown_tags;     // seen but in no list of the plant
   std::vector<int> missing_tags;     // expected but never seen
+  // Of the missing tags, those hidden from the camera at the planned layout
+  // (plant/line_of_sight.h): not searched for by the rough scan (scan.h).
+  std::vector<int> hidden_tags;
 
   double TotalSeconds() const { return rough_scan_seconds + fine_scan_seconds; }
 };

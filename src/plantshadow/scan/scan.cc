@@ -1,9 +1,11 @@
 #include "plantshadow/scan/scan.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
 
+#include "plantshadow/core/log.h"
 #include "plantshadow/core/units.h"
 
 namespace plantshadow {
@@ -24,7 +26,8 @@ RoughHit HitFromSighting(const ScanContext& ctx, const TagObservation& s) {
   return HitFromDetection(ctx, frame, det);
 }
 
-// Missing: the plant's tags without a fine observation.
+// Missing: the plant's tags without a fine observation; hidden: those of them
+// the plan says the camera cannot see.
 void UpdateMissingTags(const ScanContext& ctx, Observations* obs) {
   std::set<int> seen;
   for (const TagObservation& t : obs->tags)
@@ -32,6 +35,8 @@ void UpdateMissingTags(const ScanContext& ctx, Observations* obs) {
   obs->missing_tags.clear();
   for (int id : ctx.ExpectedTags())
     if (!seen.count(id)) obs->missing_tags.push_back(id);
+  // A hidden mark that another view caught after all is not hidden.
+  std::erase_if(obs->hidden_tags, [&](int id) { return seen.count(id) > 0; });
 }
 
 }  // namespace
@@ -63,6 +68,7 @@ ScanOptions DefaultScanOptions(ScanStrategy strategy) {
     o.rough.fixed_zoom = o.paper_rough_zoom;
     o.rough.analysis_time_s = o.paper_analysis_time_s;
     o.rough.centre_each_tag = true;
+    o.rough.quad_decimate = 1.0;  // full-resolution detection, as the paper's system reads its frames
     o.paper.analysis_time_s = o.paper_analysis_time_s;
   }
   return o;
@@ -169,16 +175,29 @@ Result<Observations> RunScan(ScanContext& ctx, const ScanOptions& options, ScanS
     std::map<int, RoughHit> hits;
     for (const TagObservation& s : obs.tags)
       if (s.phase == "rough") hits[s.tag_id] = HitFromSighting(ctx, s);
-    if (guided)
-      if (auto prediction = PredictMarks(ctx, hits, options.guided_search))
+    if (guided) {
+      if (auto prediction = PredictMarks(ctx, hits, options.guided_search)) {
         for (const auto& [id, hit] : prediction->hits) hits.emplace(id, hit);
+        obs.hidden_tags.clear();
+        for (const auto& [id, why] : prediction->hidden) {
+          obs.hidden_tags.push_back(id);
+          if (state->fine_done_tags.empty()) LogInfo("tag " + std::to_string(id) + ": " + why + " at the planned layout");
+        }
+      }
+    }
     PS_RETURN_IF_ERROR(fine_scan(hits));
     PS_RETURN_IF_ERROR(advance(ScanStage::kMissingSearch));
   }
   if (state->stage == ScanStage::kMissingSearch) {
     UpdateMissingTags(ctx, &obs);
     std::set<int> missing(obs.missing_tags.begin(), obs.missing_tags.end());
-    if (!missing.empty()) {
+    // Tags the plan says the camera cannot see are no reason to scan the whole
+    // hall; if any other tag is missing, the scan looks for all of them (a
+    // facility that moved may have come out of the shadow).
+    const std::set<int> hidden(obs.hidden_tags.begin(), obs.hidden_tags.end());
+    const bool worth_searching =
+        std::any_of(missing.begin(), missing.end(), [&](int id) { return !hidden.count(id); });
+    if (worth_searching) {
       RoughScanOptions rough = options.rough;
       rough.only_tags = missing;
       auto found = RunRoughScan(ctx, rough);

@@ -133,6 +133,7 @@ std::string ReportJson(const Plant& plant, const Observations& obs, const Shadow
   j["markers"] = {{"expected", markers},
                   {"found", fine_tags.size()},
                   {"missing", obs.missing_tags},
+                  {"hidden", obs.hidden_tags},
                   {"unknown", obs.unknown_tags}};
   j["messages"] = messages;
   return j.dump(2) + "\n";
