@@ -6,6 +6,7 @@
 
 #include "plantshadow/core/atomic_file.h"
 #include "plantshadow/core/units.h"
+#include "plantshadow/plant/plant_file.h"
 #include "plantshadow/plant/scenarios.h"
 #include "plantshadow/survey/report.h"
 
@@ -34,6 +35,43 @@ TEST(Capture, PaperLineFastAdjustedFindsEveryFacilityAccurately) {
   EXPECT_LT(RadToDeg(acc->max_abs_yaw_error), 0.3) << capture->report_json;
   EXPECT_GT(capture->observations.TotalSeconds(), 5.0);
   EXPECT_LT(capture->observations.TotalSeconds(), 120.0);
+}
+
+// A column between the camera and F4's mark (and nothing else): the scan says
+// the mark is hidden at the planned layout instead of sweeping the whole hall
+// for it, and measures everything else as before.
+TEST(Capture, AMarkHiddenAtThePlannedLayoutIsReportedNotSearchedFor) {
+  auto yaml = ScenarioYaml("paper-line");
+  ASSERT_TRUE(yaml.ok());
+  std::string hidden_yaml = *yaml;
+  const std::string columns = "  columns:\n";
+  ASSERT_NE(hidden_yaml.find(columns), std::string::npos);
+  hidden_yaml.insert(hidden_yaml.find(columns) + columns.size(), "    - {id: C9, x: 14.25, y: 9.65, size: [0.2, 0.2]}\n");
+  auto plant = ParsePlantYaml(hidden_yaml, "hidden.yaml");
+  ASSERT_TRUE(plant.ok()) << plant.error().ToString();
+  const int f4_tag = plant->FindFacility("F4")->tag_id;
+
+  auto reference_plant = LoadScenario("paper-line");
+  ASSERT_TRUE(reference_plant.ok());
+  auto reference_camera = OpenCamera(*reference_plant, "", 11u);
+  ASSERT_TRUE(reference_camera.ok());
+  auto reference = RunCapture(*reference_plant, **reference_camera, Detector(), {});
+  ASSERT_TRUE(reference.ok()) << reference.error().ToString();
+
+  auto camera = OpenCamera(*plant, "", 11u);
+  ASSERT_TRUE(camera.ok()) << camera.error().ToString();
+  auto capture = RunCapture(*plant, **camera, Detector(), {});
+  ASSERT_TRUE(capture.ok()) << capture.error().ToString();
+  EXPECT_EQ(capture->observations.missing_tags, std::vector<int>{f4_tag});
+  EXPECT_EQ(capture->observations.hidden_tags, std::vector<int>{f4_tag});
+  EXPECT_NE(capture->report_json.find("hidden from the camera"), std::string::npos) << capture->report_json;
+  // No sweep of the hall: the same rough time as the capture without the column.
+  EXPECT_NEAR(capture->observations.rough_scan_seconds, reference->observations.rough_scan_seconds, 1.0);
+  EXPECT_LT(capture->observations.TotalSeconds(), reference->observations.TotalSeconds() + 1.0);
+  auto acc = CompareWithTruth(capture->solution.shadow, plant->simulation);
+  ASSERT_TRUE(acc.has_value());
+  EXPECT_EQ(acc->facilities.size(), plant->facilities.size() - 1);
+  EXPECT_LT(acc->max_xy_error, 0.010);
 }
 
 }  // namespace
