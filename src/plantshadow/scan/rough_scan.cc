@@ -59,14 +59,38 @@ Status RoughScanOptions::Check() const {
     return MakeError(ErrorCode::kInvalidArgument, "rough scan: overlap must be in [0, 0.9)");
   if (!(speed > 0.0 && speed <= 1.0)) return MakeError(ErrorCode::kInvalidArgument, "rough scan: speed must be in (0, 1]");
   if (!(fixed_zoom >= 0.0)) return MakeError(ErrorCode::kInvalidArgument, "rough scan: fixed_zoom must be >= 0");
+  if (pattern == RoughPattern::kPaperRows && !(fixed_zoom > 0.0))
+    return MakeError(ErrorCode::kInvalidArgument, "rough scan: the paper's rows need a fixed_zoom");
   if (max_views < 1) return MakeError(ErrorCode::kInvalidArgument, "rough scan: max_views must be >= 1");
   if (!(analysis_time_s >= 0.0))
     return MakeError(ErrorCode::kInvalidArgument, "rough scan: analysis_time_s must be >= 0");
+  if (!(quad_decimate == 0.0 || quad_decimate >= 1.0))
+    return MakeError(ErrorCode::kInvalidArgument, "rough scan: quad_decimate must be 0 (the detector's) or >= 1");
   return Status::Ok();
+}
+
+// The paper's rows: pan by the horizontal aperture angle from 0 deg round a full
+// rotation, then tilt down by the vertical aperture angle, from the horizon to
+// the row that reaches straight down (the last row clamped at -90 deg).
+std::vector<RoughView> PlanPaperRows(const ZoomModel& zoom, const RoughScanOptions& options) {
+  if (!(options.fixed_zoom > 0.0)) return {};
+  const Intrinsics k = zoom.IntrinsicsAt(options.fixed_zoom);
+  const double hfov = 2.0 * std::atan(0.5 * k.width / k.fx);
+  const double vfov = 2.0 * std::atan(0.5 * k.height / k.fy);
+  const int per_row = static_cast<int>(std::ceil(2.0 * kPi / hfov - 1e-9));
+  std::vector<RoughView> views;
+  for (int row = 0; static_cast<int>(views.size()) < options.max_views; ++row) {
+    const double tilt = std::max(-kHalfPi, -row * vfov);
+    for (int i = 0; i < per_row && static_cast<int>(views.size()) < options.max_views; ++i)
+      views.push_back({{WrapAngle(i * hfov), tilt, options.fixed_zoom}, row});
+    if (tilt - vfov / 2.0 <= -kHalfPi) break;
+  }
+  return views;
 }
 
 std::vector<RoughView> PlanRoughScan(const Plant& plant, const ZoomModel& zoom, const AxisCorrection& axes,
                                      const RoughScanOptions& options) {
+  if (options.pattern == RoughPattern::kPaperRows) return PlanPaperRows(zoom, options);
   const PlanGeometry g = GeometryOf(plant);
   const double quad = plant.markers.QuadEdge();
   const Intrinsics wide = zoom.IntrinsicsAt(zoom.MinZoom());
@@ -160,6 +184,7 @@ Result<RoughScanResult> RunRoughScan(ScanContext& ctx, const RoughScanOptions& o
   const double start = ctx.camera.clock().Now();
   const std::vector<RoughView> views = PlanRoughScan(ctx.plant, ctx.zoom, ctx.axes, options);
   const std::set<int> expected = options.only_tags.empty() ? ctx.ExpectedTags() : options.only_tags;
+  const DetectRequest request{.quad_decimate = options.quad_decimate, .regions = {}};
   RoughScanResult result;
   result.views_planned = static_cast<int>(views.size());
   for (const RoughView& view : views) {
@@ -168,7 +193,7 @@ Result<RoughScanResult> RunRoughScan(ScanContext& ctx, const RoughScanOptions& o
     PS_RETURN_IF_ERROR(ctx.camera.WaitUntilIdle(30.0));
     auto frame = ctx.camera.GrabFrame();
     if (!frame.ok()) return frame.error().WithContext("rough scan");
-    auto detections = ctx.detector.Detect(frame->image);
+    auto detections = ctx.detector.Detect(frame->image, request);
     if (!detections.ok()) return detections.error().WithContext("rough scan");
     ChargeAnalysisTime(ctx.camera, options.analysis_time_s);
     ++result.views_taken;
@@ -191,7 +216,7 @@ Result<RoughScanResult> RunRoughScan(ScanContext& ctx, const RoughScanOptions& o
         PS_RETURN_IF_ERROR(ctx.camera.WaitUntilIdle(30.0));
         auto centred = ctx.camera.GrabFrame();
         if (!centred.ok()) return centred.error().WithContext("rough scan");
-        auto again = ctx.detector.Detect(centred->image);
+        auto again = ctx.detector.Detect(centred->image, request);
         if (!again.ok()) return again.error().WithContext("rough scan");
         ChargeAnalysisTime(ctx.camera, options.analysis_time_s);
         for (const TagDetection& det : *again)

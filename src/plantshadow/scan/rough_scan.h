@@ -7,8 +7,12 @@
 // approximate position), foreshortened as a face-up mark is at that angle,
 // still spans `min_quad_px` pixels, so near rings are wide and far rings zoomed. Views of a ring are spaced by the field of view
 // less `overlap`; rings alternate pan direction (a serpentine) to keep slews short.
-// The paper's rough scan (a fixed zoom, pan sweep by the field of view, tilt
-// rows) is the same plan with `fixed_zoom` set.
+// The paper's rough scan (`pattern = kPaperRows`, with `fixed_zoom`; Hermann
+// et al. 2023, section 4.3) is planned as the paper describes it instead: both
+// axes start at 0 deg (tilt 0 is the horizon), pan turns on by the image's
+// horizontal aperture angle until a full rotation is done, then tilt turns down
+// by the vertical aperture angle to the next row, until the row that reaches
+// tilt -90 deg; no overlap, every row a full rotation, set angles as commanded.
 //
 // Run (RunRoughScan): visits the views, detects, and keeps per tag the sighting
 // nearest its image centre, converted to the direction the camera must be set
@@ -27,7 +31,13 @@
 
 namespace plantshadow {
 
+enum class RoughPattern {
+  kRings,      // rings from straight down, a zoom per ring (the fast strategy's)
+  kPaperRows,  // the paper's rows from the horizon down at `fixed_zoom`
+};
+
 struct RoughScanOptions {
+  RoughPattern pattern = RoughPattern::kRings;
   double min_quad_px = 18.0;  // smallest quad edge the detector reads reliably at a glance
   double min_foreshortening = 0.6;   // lower bound of the cos(polar angle) a face-up mark is shrunk by
   double overlap = 0.2;       // fraction of a view's width shared with its neighbour
@@ -45,6 +55,10 @@ struct RoughScanOptions {
   // paper's computer); charged to a virtual clock only — on a wall clock the
   // real analysis time passes by itself.
   double analysis_time_s = 0.0;
+  // The detector's quad decimation on the rough scan's frames (>= 1; 0 keeps the
+  // detector's own). The paper's rough scan reads every frame at full resolution
+  // (decimation 1), so quads down to ~11 px are found at its fixed zoom.
+  double quad_decimate = 0.0;
   Status Check() const;
 };
 

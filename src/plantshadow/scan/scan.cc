@@ -68,6 +68,7 @@ ScanOptions DefaultScanOptions(ScanStrategy strategy) {
     o.rough.fixed_zoom = o.paper_rough_zoom;
     o.rough.analysis_time_s = o.paper_analysis_time_s;
     o.rough.centre_each_tag = true;
+    o.rough.pattern = RoughPattern::kPaperRows;
     o.rough.quad_decimate = 1.0;  // full-resolution detection, as the paper's system reads its frames
     o.paper.analysis_time_s = o.paper_analysis_time_s;
   }
@@ -164,7 +165,7 @@ Result<Observations> RunScan(ScanContext& ctx, const ScanOptions& options, ScanS
   if (state->stage == ScanStage::kSearch) {
     if (guided) {
       auto search = GuidedSearch(ctx, options.guided_search);
-      if (!search.ok()) return search.error();
+      if (!search.ok()) return search.error().WithContext("guided search");
       record_rough(search->hits, search->seconds, nullptr);
       unknown.insert(search->unknown_tags.begin(), search->unknown_tags.end());
     }
@@ -185,7 +186,7 @@ Result<Observations> RunScan(ScanContext& ctx, const ScanOptions& options, ScanS
         }
       }
     }
-    PS_RETURN_IF_ERROR(fine_scan(hits));
+    if (Status fine = fine_scan(hits); !fine.ok()) return fine.error().WithContext("fine scan");
     PS_RETURN_IF_ERROR(advance(ScanStage::kMissingSearch));
   }
   if (state->stage == ScanStage::kMissingSearch) {
@@ -201,7 +202,7 @@ Result<Observations> RunScan(ScanContext& ctx, const ScanOptions& options, ScanS
       RoughScanOptions rough = options.rough;
       rough.only_tags = missing;
       auto found = RunRoughScan(ctx, rough);
-      if (!found.ok()) return found.error();
+      if (!found.ok()) return found.error();  // named "rough scan" by RunRoughScan
       record_rough(found->hits, found->seconds, &state->search_tags);
       unknown.insert(found->unknown_tags.begin(), found->unknown_tags.end());
     }
@@ -213,7 +214,7 @@ Result<Observations> RunScan(ScanContext& ctx, const ScanOptions& options, ScanS
     std::map<int, RoughHit> hits;
     for (const TagObservation& s : obs.tags)
       if (s.phase == "rough" && found.count(s.tag_id)) hits[s.tag_id] = HitFromSighting(ctx, s);
-    PS_RETURN_IF_ERROR(fine_scan(hits));
+    if (Status fine = fine_scan(hits); !fine.ok()) return fine.error().WithContext("fine scan of what the rough scan found");
     PS_RETURN_IF_ERROR(advance(ScanStage::kDone));
   }
   UpdateMissingTags(ctx, &obs);
