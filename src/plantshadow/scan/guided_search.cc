@@ -34,9 +34,9 @@ class Searcher {
     PS_RETURN_IF_ERROR(ctx_.camera.MoveAbsolute({set.pan, set.tilt, zoom}, options_.speed));
     PS_RETURN_IF_ERROR(ctx_.camera.WaitUntilIdle(30.0));
     auto frame = ctx_.camera.GrabFrame();
-    if (!frame.ok()) return frame.error().WithContext("guided search");
+    if (!frame.ok()) return frame.error();
     auto detections = ctx_.detector.Detect(frame->image);
-    if (!detections.ok()) return detections.error().WithContext("guided search");
+    if (!detections.ok()) return detections.error();
     ++result_.views;
     for (const TagDetection& det : *detections) {
       if (!ctx_.IsExpected(det.id)) {
