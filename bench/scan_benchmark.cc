@@ -24,7 +24,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "plantshadow/camera/camera_profile.h"
 #include "plantshadow/capture/capture.h"
+#include "plantshadow/core/log.h"
 #include "plantshadow/core/units.h"
 #include "plantshadow/plant/scenarios.h"
 #include "plantshadow/survey/report.h"
@@ -42,6 +44,7 @@ struct Run {
   double per_marker_s = 0;
   double wall_s = 0;
   int missing = 0;
+  std::string missing_ids;
 };
 
 // The truth the virtual camera renders: survey and mounting errors drawn per seed.
@@ -60,15 +63,31 @@ Plant PerturbedTruth(const Plant& nominal, unsigned seed) {
   return truth;
 }
 
+// `paper_analysis_s` >= 0 replaces the paper strategy's per-frame analysis time
+// (an assumption, docs/scan.md) to show how the timing depends on it; the scan
+// is then run as RunCapture runs it, with that one option changed.
 Result<Run> Capture(const Plant& nominal, const Plant& truth, AprilTagDetector& detector, ScanStrategy strategy,
-                    SolveMethod method) {
+                    SolveMethod method, double paper_analysis_s) {
   const auto wall = std::chrono::steady_clock::now();
   auto camera = OpenCamera(truth, "", truth.simulation->seed);
   if (!camera.ok()) return camera.error();
   CaptureOptions options;
   options.strategy = strategy;
   options.method = method;
-  auto capture = RunCapture(nominal, **camera, detector, options);
+  Result<CaptureResult> capture = MakeError(ErrorCode::kInternal, "no capture");
+  if (strategy == ScanStrategy::kPaper && paper_analysis_s >= 0.0) {
+    const CameraProfile profile = DefaultCameraProfile();
+    ScanContext ctx{**camera, detector, profile.zoom, profile.ApproachCorrection(), nominal, {}};
+    ScanOptions scan = DefaultScanOptions(strategy);
+    scan.angular_sigma = profile.ReadingSigma();
+    scan.seed = truth.simulation->seed;
+    scan.rough.analysis_time_s = scan.paper.analysis_time_s = paper_analysis_s;
+    auto observations = RunScan(ctx, scan);
+    if (!observations.ok()) return observations.error();
+    capture = SolveRecorded(nominal, *observations, method);
+  } else {
+    capture = RunCapture(nominal, **camera, detector, options);
+  }
   if (!capture.ok()) return capture.error();
   auto acc = CompareWithTruth(capture->solution.shadow, truth.simulation);
   if (!acc) return MakeError(ErrorCode::kInternal, "no facility to compare");
@@ -83,6 +102,7 @@ Result<Run> Capture(const Plant& nominal, const Plant& truth, AprilTagDetector& 
   const size_t markers = nominal.landmarks.size() + nominal.facilities.size();
   r.per_marker_s = o.fine_scan_seconds / static_cast<double>(markers);
   r.missing = static_cast<int>(o.missing_tags.size());
+  for (int id : o.missing_tags) r.missing_ids += (r.missing_ids.empty() ? "" : " ") + std::to_string(id);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
   return r;
 }
@@ -126,12 +146,21 @@ int Main(int argc, char** argv) {
   int paper_seeds = 5;
   bool large_paper = true;
   bool large = true;
+  double paper_analysis_s = -1.0;
+  int first_seed = 1;
+  bool verbose = false;
   app.add_option("--json", json_path, "Write the figures as JSON");
+  app.add_option("--paper-analysis-s", paper_analysis_s,
+                 "Per-frame image analysis time of the paper strategy, s (default: its stated assumption, "
+                 "docs/scan.md); to see how the paper timing depends on it");
   app.add_option("--seeds", seeds, "paper-line seeds for fast + adjusted");
   app.add_option("--paper-seeds", paper_seeds, "paper-line seeds for paper + paper");
   app.add_flag("!--no-large-paper", large_paper, "Skip the paper strategy on large-hall");
   app.add_flag("!--no-large", large, "Skip large-hall");
+  app.add_option("--first-seed", first_seed, "First seed of each case (seeds first_seed, first_seed + 1, ...)");
+  app.add_flag("-v,--verbose", verbose, "Log debug messages (the scans' steps)");
   CLI11_PARSE(app, argc, argv);
+  if (verbose) SetLogLevel(LogLevel::kDebug);
 
   auto detector = AprilTagDetector::Create({});
   if (!detector.ok()) return std::cerr << detector.error().ToString() << "\n", 1;
@@ -142,17 +171,24 @@ int Main(int argc, char** argv) {
   bool ok = true;
   auto run_cases = [&](const Plant& nominal, int n, ScanStrategy s, SolveMethod m, const std::string& name,
                        std::vector<Run>* runs) {
-    for (int seed = 1; seed <= n; ++seed) {
-      auto r = Capture(nominal, PerturbedTruth(nominal, static_cast<unsigned>(seed)), *detector, s, m);
+    for (int seed = first_seed; seed < first_seed + n; ++seed) {
+      auto r = Capture(nominal, PerturbedTruth(nominal, static_cast<unsigned>(seed)), *detector, s, m,
+                       paper_analysis_s);
       if (!r.ok()) {
         std::cerr << name << " seed " << seed << ": " << r.error().ToString() << "\n";
         ok = false;
         return;
       }
       if (r->missing > 0) {
-        std::cerr << name << " seed " << seed << ": " << r->missing << " tags not found\n";
+        std::cerr << name << " seed " << seed << ": " << r->missing << " tags not found (" << r->missing_ids
+                  << ")\n";
         ok = false;
       }
+      if (s == ScanStrategy::kPaper)
+        std::printf("  %s seed %d: rough %.1f s, fine %.2f s/marker, total %.1f s, max XY %.1f mm, max |yaw| %.2f deg "
+                    "(wall %.1f s)\n",
+                    name.c_str(), seed, r->rough_s, r->per_marker_s, r->total_s, r->max_xy_mm, r->max_yaw_deg,
+                    r->wall_s);
       runs->push_back(*r);
     }
   };
@@ -167,13 +203,21 @@ int Main(int argc, char** argv) {
     std::printf("  %s %s\n", pass ? "ok    " : "MISSED", what.c_str());
     ok = ok && pass;
   };
-  floor(jf["max_xy_error_mm_median"].get<double>() <= 15.0, "fast+adjusted median max XY <= 15 mm");
-  floor(jf["max_abs_yaw_error_deg_median"].get<double>() <= 0.5, "fast+adjusted median max |yaw| <= 0.5 deg");
+  if (!fast.empty()) {
+    floor(jf["max_xy_error_mm_median"].get<double>() <= 15.0, "fast+adjusted median max XY <= 15 mm");
+    floor(jf["max_abs_yaw_error_deg_median"].get<double>() <= 0.5, "fast+adjusted median max |yaw| <= 0.5 deg");
+  }
   if (!paper.empty()) {
+    // Timing fidelity: the paper's figures (section 4.4, Figure 15), medians over seeds.
     const double rough = jp["rough_scan_s_median"].get<double>();
     const double per = jp["fine_scan_per_marker_s_median"].get<double>();
-    floor(rough >= 0.75 * 180.0 && rough <= 1.25 * 180.0, "paper strategy rough scan within 180 s +-25 %");
-    floor(per >= 0.75 * 8.14 && per <= 1.25 * 8.14, "paper strategy fine scan within 8.14 s/marker +-25 %");
+    char what[160];
+    std::snprintf(what, sizeof what, "paper strategy rough scan %.1f s within 180 s +-25 %% (%+.0f %%)", rough,
+                  100.0 * (rough / 180.0 - 1.0));
+    floor(rough >= 0.75 * 180.0 && rough <= 1.25 * 180.0, what);
+    std::snprintf(what, sizeof what, "paper strategy fine scan %.2f s/marker within 8.14 s/marker +-25 %% (%+.0f %%)",
+                  per, 100.0 * (per / 8.14 - 1.0));
+    floor(per >= 0.75 * 8.14 && per <= 1.25 * 8.14, what);
   }
 
   if (large) {

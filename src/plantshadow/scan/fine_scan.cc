@@ -148,11 +148,14 @@ Status PaperFineScanOptions::Check() const {
   if (!(speed > 0.0 && speed <= 1.0 && slew_speed > 0.0 && slew_speed <= 1.0))
     return MakeError(ErrorCode::kInvalidArgument, "paper fine scan: speeds must be in (0, 1]");
   if (max_steps < 1) return MakeError(ErrorCode::kInvalidArgument, "paper fine scan: max_steps must be >= 1");
+  if (max_approaches < 1)
+    return MakeError(ErrorCode::kInvalidArgument, "paper fine scan: max_approaches must be >= 1");
   if (!(analysis_time_s >= 0.0))
     return MakeError(ErrorCode::kInvalidArgument, "paper fine scan: analysis_time_s must be >= 0");
   return Status::Ok();
 }
 
+// Errors come back as the camera or detector gave them; RunScan names the stage.
 Result<FineScanResult> FastFineScan(ScanContext& ctx, const std::map<int, RoughHit>& hits,
                                     const FastFineScanOptions& options, const FineViewFn& after_view) {
   PS_RETURN_IF_ERROR(options.Check());
@@ -242,19 +245,27 @@ Result<FineScanResult> PaperFineScan(ScanContext& ctx, const std::map<int, Rough
   PS_RETURN_IF_ERROR(options.Check());
   const double start = ctx.camera.clock().Now();
   const double step = DegToRad(options.step_deg);
+  const double offset = DegToRad(options.approach_offset_deg);
   const std::set<int> expected = ctx.ExpectedTags();
   FineScanResult result;
   int done = 0;
   for (const auto& [id, hit] : hits) {
-    // Lower left of the marker centre, so the backlash is always taken up the same way.
-    PanTilt set = {hit.aim.pan - DegToRad(options.approach_offset_deg),
-                   std::max(-kPi / 2, hit.aim.tilt - DegToRad(options.approach_offset_deg))};
-    PS_RETURN_IF_ERROR(ctx.camera.MoveAbsolute({set.pan, set.tilt, options.zoom}, options.slew_speed));
-    PS_RETURN_IF_ERROR(ctx.camera.WaitUntilIdle(60.0));
+    // Lower left of the marker centre, so the steps all go up in pan and tilt
+    // and the backlash is always taken up the same way.
+    PanTilt set = {hit.aim.pan - offset, std::max(-kPi / 2, hit.aim.tilt - offset)};
+    auto move = [&](double speed) -> Status {
+      PS_RETURN_IF_ERROR(ctx.camera.MoveAbsolute({set.pan, set.tilt, options.zoom}, speed));
+      return ctx.camera.WaitUntilIdle(60.0);
+    };
+    PS_RETURN_IF_ERROR(move(options.slew_speed));
     bool centred = false;
     int steps = 0;
+    int approaches = 1;
+    const int views_before = result.views;
+    bool pan_stepped = false;  // since the last approach
+    bool tilt_stepped = false;
     std::optional<TagObservation> last;
-    while (!centred && steps < 2 * options.max_steps) {
+    while (steps < 2 * options.max_steps) {
       auto frame = ctx.camera.GrabFrame();
       if (!frame.ok()) return frame.error().WithContext("paper fine scan");
       auto detections = ctx.detector.Detect(frame->image);
@@ -267,22 +278,42 @@ Result<FineScanResult> PaperFineScan(ScanContext& ctx, const std::map<int, Rough
       if (!mine) break;  // lost it: reported missing below
       last = FineObservation(ctx, *frame, *mine);
       const Intrinsics& k = last->intrinsics;
-      // Image right is +pan, image up is +tilt (geometry/bearing.h).
+      // Offsets in steps; image right is +pan, image up is +tilt (geometry/bearing.h).
       const double step_px = k.fx * std::tan(step);
-      const double dx = mine->centre.x() - k.cx;
-      const double dy = k.cy - mine->centre.y();
-      if (dx > step_px / 2) {
+      const double dx = (mine->centre.x() - k.cx) / step_px;
+      const double dy = (k.cy - mine->centre.y()) / step_px;
+      const bool pan_short = !pan_stepped && dx < -0.5;
+      const bool tilt_short = !tilt_stepped && dy < -0.5 && set.tilt > -kPi / 2 + step;
+      if (pan_short || tilt_short) {
+        // Left of or below the centre before that axis has stepped: the
+        // approach did not end to the lower left of the tag (the rough aim was
+        // off by more than the approach offset). Steps only go up, so approach
+        // again from the lower left of where the tag is seen now. (Once an axis
+        // has stepped, a tag past the centre is a step's scatter: it is centred
+        // as far as steps of `step_deg` can tell.)
+        if (approaches == options.max_approaches) break;
+        ++approaches;
+        if (pan_short) set.pan += dx * step - offset;
+        if (tilt_short) set.tilt = std::max(-kPi / 2, set.tilt + dy * step - offset);
+        PS_RETURN_IF_ERROR(move(options.slew_speed));
+        continue;
+      }
+      if (dx > 0.5) {
         set.pan += step;
-      } else if (dy > step_px / 2) {
+        pan_stepped = true;
+      } else if (dy > 0.5) {
         set.tilt += step;
+        tilt_stepped = true;
       } else {
         centred = true;
         break;
       }
       ++steps;
-      PS_RETURN_IF_ERROR(ctx.camera.MoveAbsolute({set.pan, set.tilt, options.zoom}, options.speed));
-      PS_RETURN_IF_ERROR(ctx.camera.WaitUntilIdle(60.0));
+      PS_RETURN_IF_ERROR(move(options.speed));
     }
+    LogDebug("paper fine scan: tag " + std::to_string(id) + (centred ? " centred" : " NOT centred") + " after " +
+             std::to_string(steps) + " steps, " + std::to_string(approaches) + " approaches, " +
+             std::to_string(result.views - views_before) + " frames");
     std::vector<TagObservation> observed;
     if (centred && last) observed.push_back(*last);
     result.observations.insert(result.observations.end(), observed.begin(), observed.end());

@@ -58,6 +58,9 @@ struct PaperFineScanOptions {
   double speed = 0.01;
   double slew_speed = 1.0;
   int max_steps = 200;           // per axis
+  // Approaches from the lower left per tag: the first, and one more each time the
+  // tag is seen left of or below the image centre (PaperFineScan).
+  int max_approaches = 4;
   double analysis_time_s = 0.0;  // see RoughScanOptions
   Status Check() const;
 };

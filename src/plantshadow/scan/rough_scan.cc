@@ -186,6 +186,7 @@ Result<RoughScanResult> RunRoughScan(ScanContext& ctx, const RoughScanOptions& o
   const std::set<int> expected = options.only_tags.empty() ? ctx.ExpectedTags() : options.only_tags;
   const DetectRequest request{.quad_decimate = options.quad_decimate, .regions = {}};
   RoughScanResult result;
+  int frames = 0;
   result.views_planned = static_cast<int>(views.size());
   for (const RoughView& view : views) {
     if (options.stop_when_all_found && result.hits.size() == expected.size()) break;
@@ -197,6 +198,7 @@ Result<RoughScanResult> RunRoughScan(ScanContext& ctx, const RoughScanOptions& o
     if (!detections.ok()) return detections.error().WithContext("rough scan");
     ChargeAnalysisTime(ctx.camera, options.analysis_time_s);
     ++result.views_taken;
+    ++frames;
     std::vector<int> new_tags;
     for (const TagDetection& det : *detections) {
       if (!ctx.IsExpected(det.id)) {
@@ -219,6 +221,7 @@ Result<RoughScanResult> RunRoughScan(ScanContext& ctx, const RoughScanOptions& o
         auto again = ctx.detector.Detect(centred->image, request);
         if (!again.ok()) return again.error().WithContext("rough scan");
         ChargeAnalysisTime(ctx.camera, options.analysis_time_s);
+        ++frames;
         for (const TagDetection& det : *again)
           if (det.id == id) result.hits[id] = HitFromDetection(ctx, *centred, det);
       }
@@ -227,6 +230,9 @@ Result<RoughScanResult> RunRoughScan(ScanContext& ctx, const RoughScanOptions& o
                 ctx.camera.clock().Now() - start, -1.0});
   }
   result.seconds = ctx.camera.clock().Now() - start;
+  LogDebug("rough scan: " + std::to_string(result.views_taken) + " of " + std::to_string(result.views_planned) +
+           " views, " + std::to_string(frames) + " frames, " + std::to_string(result.hits.size()) + " of " +
+           std::to_string(expected.size()) + " tags, " + std::to_string(result.seconds) + " s");
   return result;
 }
 

@@ -1,0 +1,88 @@
+#include "plantshadow/scan/rough_scan.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "plantshadow/camera/camera_profile.h"
+#include "plantshadow/camera/sim/sim_ptz_camera.h"
+#include "plantshadow/core/units.h"
+#include "plantshadow/plant/scenarios.h"
+#include "plantshadow/scan/scan.h"
+
+namespace plantshadow {
+namespace {
+
+TEST(PaperRows, FromTheHorizonDownByTheApertureAngles) {
+  auto plant = LoadScenario("paper-line");
+  ASSERT_TRUE(plant.ok()) << plant.error().ToString();
+  const ZoomModel zoom = DefaultCameraProfile().zoom;
+  const RoughScanOptions options = DefaultScanOptions(ScanStrategy::kPaper).rough;
+  ASSERT_EQ(options.pattern, RoughPattern::kPaperRows);
+  const std::vector<RoughView> views = PlanRoughScan(*plant, zoom, AxisCorrection::Paper(), options);
+  const Intrinsics k = zoom.IntrinsicsAt(options.fixed_zoom);
+  const double hfov = 2.0 * std::atan(0.5 * k.width / k.fx);
+  const double vfov = 2.0 * std::atan(0.5 * k.height / k.fy);
+  const int per_row = static_cast<int>(std::ceil(2.0 * kPi / hfov));
+  const int rows = static_cast<int>(std::ceil((kPi / 2 - vfov / 2) / vfov)) + 1;  // last row reaches -90 deg
+  ASSERT_EQ(static_cast<int>(views.size()), rows * per_row);
+  for (size_t i = 0; i < views.size(); ++i) {
+    const int row = static_cast<int>(i) / per_row;
+    const int col = static_cast<int>(i) % per_row;
+    EXPECT_EQ(views[i].ring, row);
+    EXPECT_NEAR(views[i].position.zoom, options.fixed_zoom, 0.0);
+    EXPECT_NEAR(std::remainder(views[i].position.pan - col * hfov, 2 * kPi), 0.0, 1e-9) << i;
+    EXPECT_NEAR(views[i].position.tilt, std::max(-kPi / 2, -row * vfov), 1e-9) << i;
+  }
+}
+
+// The paper's rough scan at zoom 2222 on paper-line: the wall landmarks 15-20 m
+// away (quads of 10-12 px at that zoom) are found, and each one's aim puts it
+// within the paper fine scan's approach offset (0.1 deg) of the image centre at
+// the fine zoom, so that scan can take it from there.
+TEST(PaperRoughScan, FindsTheFarWallLandmarksOfPaperLine) {
+  auto plant = LoadScenario("paper-line");
+  ASSERT_TRUE(plant.ok()) << plant.error().ToString();
+  auto camera = SimPtzCamera::Create(*plant);
+  ASSERT_TRUE(camera.ok()) << camera.error().ToString();
+  auto detector = AprilTagDetector::Create({});
+  ASSERT_TRUE(detector.ok()) << detector.error().ToString();
+  const CameraProfile profile = DefaultCameraProfile();
+  ScanContext ctx{**camera, *detector, profile.zoom, profile.ApproachCorrection(), *plant, {}};
+  const ScanOptions defaults = DefaultScanOptions(ScanStrategy::kPaper);
+  RoughScanOptions options = defaults.rough;
+  ASSERT_NEAR(options.fixed_zoom, 2222.0, 0.0);
+  options.only_tags = {0, 1, 2};  // L1 west wall, L2 south wall, L3 east wall
+  auto result = RunRoughScan(ctx, options);
+  ASSERT_TRUE(result.ok()) << result.error().ToString();
+  EXPECT_LT(result->views_taken, result->views_planned);  // stopped once all three were found
+  for (int id : {0, 1, 2}) {
+    ASSERT_TRUE(result->hits.count(id)) << "landmark tag " << id << " not found";
+    const RoughHit& hit = result->hits.at(id);
+    double edge_px = 0.0;
+    for (int c = 0; c < 4; ++c) edge_px += (hit.sighting.corners[(c + 1) % 4] - hit.sighting.corners[c]).norm() / 4;
+    EXPECT_LT(edge_px, 14.0) << "not a far tag: " << id;
+    // Look at the aim with the fine scan's zoom, entering from below like it.
+    const double zoom = defaults.paper.zoom;
+    const double below = DegToRad(0.2);
+    ASSERT_TRUE((*camera)->MoveAbsolute({hit.aim.pan - below, hit.aim.tilt - below, zoom}, 1.0).ok());
+    ASSERT_TRUE((*camera)->MoveAbsolute({hit.aim.pan, hit.aim.tilt, zoom}, 0.01).ok());
+    ASSERT_TRUE((*camera)->WaitUntilIdle(60.0).ok());
+    auto frame = (*camera)->GrabFrame();
+    ASSERT_TRUE(frame.ok()) << frame.error().ToString();
+    auto detections = detector->Detect(frame->image);
+    ASSERT_TRUE(detections.ok()) << detections.error().ToString();
+    const Intrinsics k = profile.zoom.IntrinsicsAt(zoom);
+    bool seen = false;
+    for (const TagDetection& det : *detections) {
+      if (det.id != id) continue;
+      seen = true;
+      const double off_deg = RadToDeg(std::atan((det.centre - Eigen::Vector2d(k.cx, k.cy)).norm() / k.fx));
+      EXPECT_LT(off_deg, 0.1) << "tag " << id << " is " << off_deg << " deg off the centre at its aim";
+    }
+    EXPECT_TRUE(seen) << "tag " << id << " not in the frame at its aim";
+  }
+}
+
+}  // namespace
+}  // namespace plantshadow
