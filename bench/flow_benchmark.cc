@@ -7,13 +7,12 @@
 //   flow_benchmark [--samples N] [--json FILE] [--list N]
 #include <sys/resource.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iostream>
-
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "plantshadow/flow/flow_analysis.h"
@@ -29,7 +28,8 @@ int main(int argc, char** argv) {
   std::string json_path;
   int list = 0;
   app.add_option("--samples", target, "Approximate number of RTLS samples");
-  app.add_option("--list", list, "Print the N worst transports (speed error) with what their true route crosses");
+  app.add_option("--list", list,
+                 "Print the N worst transports (speed error) with what their true route crosses");
   app.add_option("--json", json_path, "Write the figures as JSON");
   CLI11_PARSE(app, argc, argv);
 
@@ -44,12 +44,13 @@ int main(int argc, char** argv) {
   int products = std::max<int>(1, static_cast<int>(target / 7000));
   SimulatedTrace sim;
   for (int attempt = 0; attempt < 4; ++attempt) {
-    const std::vector<ProductRoute> routes =
-        MakeRandomRoutes(layout, products, 20, 1765540800.0, 7.0, 100.0, 300.0, 42, DistanceModel::kStationRoute);
+    const std::vector<ProductRoute> routes = MakeRandomRoutes(layout, products, 20, 1765540800.0, 7.0, 100.0,
+                                                              300.0, 42, DistanceModel::kStationRoute);
     sim = SimulateTrace(layout, routes, sim_options).value();
     const auto n = static_cast<int64_t>(sim.rows.size());
     if (n >= target) break;
-    products = static_cast<int>(std::ceil(products * 1.02 * static_cast<double>(target) / static_cast<double>(std::max<int64_t>(n, 1))));
+    products = static_cast<int>(std::ceil(products * 1.02 * static_cast<double>(target) /
+                                          static_cast<double>(std::max<int64_t>(n, 1))));
   }
   const std::string csv = SimulatedTraceToCsv(sim, true);
 
@@ -112,12 +113,16 @@ int main(int argc, char** argv) {
   const bool correct = missing == 0 && invented == 0 && dwell_bad == 0 && transport_bad == 0;
   const bool floors = import_s + analysis_s <= 2.0 && peak_mb <= 500.0;
   std::printf("flow_benchmark: %lld samples (%d products, %zu visits, %zu transports)\n",
-              static_cast<long long>(trace->SampleCount()), products, sim.visits.size(), sim.transports.size());
-  std::printf("  import %.3f s + analysis %.3f s = %.3f s wall (floor 2 s), peak RSS %.0f MB (floor 500 MB)\n", import_s,
-              analysis_s, import_s + analysis_s, peak_mb);
-  std::printf("  truth: %d missing, %d invented, worst dwell error %.2f s (%d > 2 s), transport %.2f s (%d > 2 s), "
-              "speed %.2f %% (%d > 5 %%)\n",
-              missing, invented, worst_dwell, dwell_bad, worst_transport, transport_bad, 100.0 * worst_speed, speed_bad);
+              static_cast<long long>(trace->SampleCount()), products, sim.visits.size(),
+              sim.transports.size());
+  std::printf(
+      "  import %.3f s + analysis %.3f s = %.3f s wall (floor 2 s), peak RSS %.0f MB (floor 500 MB)\n",
+      import_s, analysis_s, import_s + analysis_s, peak_mb);
+  std::printf(
+      "  truth: %d missing, %d invented, worst dwell error %.2f s (%d > 2 s), transport %.2f s (%d > 2 s), "
+      "speed %.2f %% (%d > 5 %%)\n",
+      missing, invented, worst_dwell, dwell_bad, worst_transport, transport_bad, 100.0 * worst_speed,
+      speed_bad);
   std::printf("  speed on the %d hops >= %.0f m: worst %.2f %% (%d > 5 %%)\n", long_hops, kLongHop,
               100.0 * worst_long_speed, long_speed_bad);
   std::sort(bad.begin(), bad.end(), [](const Bad& a, const Bad& b) { return a.speed_error > b.speed_error; });
@@ -131,14 +136,17 @@ int main(int argc, char** argv) {
       if (z.id == za.id || z.id == zb.id) continue;
       bool in = false;
       for (size_t k = 1; k < route.size() && !in; ++k) {
-        for (int j = 0; j <= 100 && !in; ++j) in = z.Contains(route[k - 1] + (j / 100.0) * (route[k] - route[k - 1]));
+        for (int j = 0; j <= 100 && !in; ++j)
+          in = z.Contains(route[k - 1] + (j / 100.0) * (route[k] - route[k - 1]));
       }
       if (in) crosses += " " + z.id;
     }
-    std::printf("  %s %s->%s: true %.2f s %.2f m %.3f m/s, found %.2f s (start %+.2f, end %+.2f) speed %+.1f %%;%s%s\n",
-                b.t->tag.c_str(), b.t->from_id.c_str(), b.t->to_id.c_str(), b.t->end - b.t->start, b.t->length,
-                b.t->speed, b.x->Duration(), b.x->start - b.t->start, b.x->end - b.t->end,
-                100.0 * (b.x->speed / b.t->speed - 1.0), crosses.empty() ? "" : " crosses", crosses.c_str());
+    std::printf(
+        "  %s %s->%s: true %.2f s %.2f m %.3f m/s, found %.2f s (start %+.2f, end %+.2f) speed %+.1f "
+        "%%;%s%s\n",
+        b.t->tag.c_str(), b.t->from_id.c_str(), b.t->to_id.c_str(), b.t->end - b.t->start, b.t->length,
+        b.t->speed, b.x->Duration(), b.x->start - b.t->start, b.x->end - b.t->end,
+        100.0 * (b.x->speed / b.t->speed - 1.0), crosses.empty() ? "" : " crosses", crosses.c_str());
   }
   if (!json_path.empty()) {
     nlohmann::json j = {{"benchmark", "flow"},

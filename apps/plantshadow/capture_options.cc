@@ -12,12 +12,17 @@
 namespace plantshadow::cli {
 
 void CaptureFlags::AddTo(CLI::App& app) {
-  app.add_option("--strategy", strategy, "Fine-scan strategy: fast (default) or paper")->check(CLI::IsMember({"fast", "paper"}));
-  app.add_option("--method", method, "Solver: adjusted (default) or paper")->check(CLI::IsMember({"adjusted", "paper"}));
+  app.add_option("--strategy", strategy, "Fine-scan strategy: fast (default) or paper")
+      ->check(CLI::IsMember({"fast", "paper"}));
+  app.add_option("--method", method, "Solver: adjusted (default) or paper")
+      ->check(CLI::IsMember({"adjusted", "paper"}));
   app.add_option("--seed", seed, "Seed of the virtual camera's noise (recorded in the report)");
-  app.add_option("--profile", profile, "Camera profile YAML (plantshadow calibrate); default: the paper's calibration");
-  app.add_option("--camera", camera, "Camera URI: sim:, vapix://USER@HOST[:PORT], onvif://USER@HOST[:PORT][/PATH]");
-  app.add_option("--credentials", credentials, "File with the camera password (mode 0600), if "
+  app.add_option("--profile", profile,
+                 "Camera profile YAML (plantshadow calibrate); default: the paper's calibration");
+  app.add_option("--camera", camera,
+                 "Camera URI: sim:, vapix://USER@HOST[:PORT], onvif://USER@HOST[:PORT][/PATH]");
+  app.add_option("--credentials", credentials,
+                 "File with the camera password (mode 0600), if "
                  "PLANTSHADOW_CAMERA_PASSWORD is not set");
   app.add_option("--settle-s", settle_s,
                  "Real cameras: seconds after the camera reports rest before a frame counts (default 0.15)")
@@ -25,8 +30,9 @@ void CaptureFlags::AddTo(CLI::App& app) {
   app.add_flag("--quiet", quiet, "No progress on stderr");
 }
 
-int RunCaptureCommand(const Plant& plant, const std::string& plant_yaml, const std::filesystem::path& model_dir,
-                      const std::filesystem::path& out, const CaptureFlags& flags) {
+int RunCaptureCommand(const Plant& plant, const std::string& plant_yaml,
+                      const std::filesystem::path& model_dir, const std::filesystem::path& out,
+                      const CaptureFlags& flags) {
   CaptureOptions options;
   options.strategy = *ParseScanStrategy(flags.strategy);
   options.method = *ParseSolveMethod(flags.method);
@@ -71,8 +77,8 @@ int RunCaptureCommand(const Plant& plant, const std::string& plant_yaml, const s
   }
   if (!flags.quiet) {
     options.progress = [](const ScanProgress& p) {
-      std::fprintf(stderr, "\r%-5s scan: %3d of %3d tags, camera time %7.1f s", p.phase.c_str(), p.found, p.expected,
-                   p.camera_seconds);
+      std::fprintf(stderr, "\r%-5s scan: %3d of %3d tags, camera time %7.1f s", p.phase.c_str(), p.found,
+                   p.expected, p.camera_seconds);
       if (p.seconds_left >= 0) std::fprintf(stderr, ", about %6.1f s left", p.seconds_left);
       std::fprintf(stderr, "   ");
       std::fflush(stderr);
@@ -84,8 +90,9 @@ int RunCaptureCommand(const Plant& plant, const std::string& plant_yaml, const s
   open.seed = options.seed;
   if (!flags.credentials.empty()) open.credentials_file = flags.credentials;
   if (flags.settle_s) open.vapix.settle_delay_s = open.onvif.settle_delay_s = *flags.settle_s;
-  const std::string kept = " (nothing in " + out.string() + " was changed" +
-                           (flags.resume.empty() ? std::string(")") : "; the interrupted capture is kept for --resume)");
+  const std::string kept =
+      " (nothing in " + out.string() + " was changed" +
+      (flags.resume.empty() ? std::string(")") : "; the interrupted capture is kept for --resume)");
   auto camera = OpenCamera(plant, options.camera_uri, open);
   if (!camera.ok()) return Fail(camera.error().message + kept);
   // After every stage of the scan, and every fine view at most once a second of

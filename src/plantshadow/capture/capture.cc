@@ -26,7 +26,8 @@ Result<CaptureResult> RunCapture(const Plant& plant, PtzCamera& camera, AprilTag
 }
 
 Result<CaptureResult> RunCapture(const Plant& plant, PtzCamera& camera, AprilTagDetector& detector,
-                                 const CaptureOptions& options, ScanState* state, const ScanCheckpointFn& checkpoint) {
+                                 const CaptureOptions& options, ScanState* state,
+                                 const ScanCheckpointFn& checkpoint) {
   const CameraProfile profile = options.profile.value_or(DefaultCameraProfile());
   PS_RETURN_IF_ERROR(profile.Check());
   ScanContext ctx{camera, detector, profile.zoom, profile.ApproachCorrection(), plant, options.progress};
@@ -40,7 +41,8 @@ Result<CaptureResult> RunCapture(const Plant& plant, PtzCamera& camera, AprilTag
   return result;
 }
 
-Result<CaptureResult> SolveRecorded(const Plant& plant, const Observations& observations, SolveMethod method) {
+Result<CaptureResult> SolveRecorded(const Plant& plant, const Observations& observations,
+                                    SolveMethod method) {
   SolveOptions solve;
   solve.method = method;
   auto solution = SolveShadow(plant, observations, solve);
@@ -51,16 +53,19 @@ Result<CaptureResult> SolveRecorded(const Plant& plant, const Observations& obse
   for (int id : observations.missing_tags)
     result.solution.messages.push_back(
         "tag " + std::to_string(id) + " was not found" +
-        (hidden.count(id) ? " (at the planned layout it is hidden from the camera: see `plantshadow plant check`)"
-                          : ""));
+        (hidden.count(id)
+             ? " (at the planned layout it is hidden from the camera: see `plantshadow plant check`)"
+             : ""));
   for (int id : observations.unknown_tags)
-    result.solution.messages.push_back("tag " + std::to_string(id) + " was seen but is in no list of the plant");
+    result.solution.messages.push_back("tag " + std::to_string(id) +
+                                       " was seen but is in no list of the plant");
   result.report_json = ReportJson(plant, observations, result.solution.shadow, result.solution.messages);
   return result;
 }
 
-Status WriteCaptureOutputs(const std::filesystem::path& dir, const std::string& plant_yaml, const Plant& plant,
-                           const CaptureResult& capture, const std::filesystem::path& model_dir) {
+Status WriteCaptureOutputs(const std::filesystem::path& dir, const std::string& plant_yaml,
+                           const Plant& plant, const CaptureResult& capture,
+                           const std::filesystem::path& model_dir) {
   const Shadow& shadow = capture.solution.shadow;
   ExportOptions exports;
   exports.model_dir = model_dir;

@@ -34,8 +34,8 @@ namespace plantshadow {
 struct CaptureOptions {
   ScanStrategy strategy = ScanStrategy::kFast;
   SolveMethod method = SolveMethod::kAdjusted;
-  std::string camera_uri;           // empty: the plant file's
-  std::optional<unsigned> seed;     // the virtual camera's seed (default: the plant file's)
+  std::string camera_uri;                // empty: the plant file's
+  std::optional<unsigned> seed;          // the virtual camera's seed (default: the plant file's)
   std::optional<CameraProfile> profile;  // default: DefaultCameraProfile()
   ProgressFn progress;
 };
@@ -57,14 +57,16 @@ Result<CaptureResult> RunCapture(const Plant& plant, PtzCamera& camera, AprilTag
 // driver's message (camera, step, last reply) prefixed by "capture with
 // <Describe()>: ".
 Result<CaptureResult> RunCapture(const Plant& plant, PtzCamera& camera, AprilTagDetector& detector,
-                                 const CaptureOptions& options, ScanState* state, const ScanCheckpointFn& checkpoint);
+                                 const CaptureOptions& options, ScanState* state,
+                                 const ScanCheckpointFn& checkpoint);
 
 // Re-solves recorded observations (`plantshadow solve`).
 Result<CaptureResult> SolveRecorded(const Plant& plant, const Observations& observations, SolveMethod method);
 
 // `model_dir`: where the plant file's relative model files are (its folder).
-Status WriteCaptureOutputs(const std::filesystem::path& dir, const std::string& plant_yaml, const Plant& plant,
-                           const CaptureResult& capture, const std::filesystem::path& model_dir);
+Status WriteCaptureOutputs(const std::filesystem::path& dir, const std::string& plant_yaml,
+                           const Plant& plant, const CaptureResult& capture,
+                           const std::filesystem::path& model_dir);
 
 // Now in ISO 8601 UTC, e.g. 2026-12-12T12:00:00Z.
 std::string UtcTimestamp();

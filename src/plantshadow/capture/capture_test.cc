@@ -46,7 +46,8 @@ TEST(Capture, AMarkHiddenAtThePlannedLayoutIsReportedNotSearchedFor) {
   std::string hidden_yaml = *yaml;
   const std::string columns = "  columns:\n";
   ASSERT_NE(hidden_yaml.find(columns), std::string::npos);
-  hidden_yaml.insert(hidden_yaml.find(columns) + columns.size(), "    - {id: C9, x: 14.25, y: 9.65, size: [0.2, 0.2]}\n");
+  hidden_yaml.insert(hidden_yaml.find(columns) + columns.size(),
+                     "    - {id: C9, x: 14.25, y: 9.65, size: [0.2, 0.2]}\n");
   auto plant = ParsePlantYaml(hidden_yaml, "hidden.yaml");
   ASSERT_TRUE(plant.ok()) << plant.error().ToString();
   const int f4_tag = plant->FindFacility("F4")->tag_id;

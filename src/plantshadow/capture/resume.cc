@@ -1,10 +1,9 @@
 #include "plantshadow/capture/resume.h"
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <system_error>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "plantshadow/core/atomic_file.h"
 #include "plantshadow/core/json_reader.h"
@@ -55,7 +54,8 @@ Result<PartialCapture> PartialCaptureFromJson(const std::string& text, const std
   if (r.String(j, "$", "format") != "plantshadow-partial-capture" && !r.error())
     return MakeError(ErrorCode::kParse, source + ": $.format: expected \"plantshadow-partial-capture\"");
   if (r.Int(j, "$", "version") != 2 && !r.error())
-    return MakeError(ErrorCode::kParse, source + ": $.version: expected 2 (a partial capture of this version)");
+    return MakeError(ErrorCode::kParse,
+                     source + ": $.version: expected 2 (a partial capture of this version)");
   PartialCapture p;
   p.failure = r.String(j, "$", "failure");
   p.plant_source = r.String(j, "$", "plant_source");
@@ -74,7 +74,8 @@ Result<PartialCapture> PartialCaptureFromJson(const std::string& text, const std
   const std::string stage = r.String(j, "$", "stage");
   if (!r.error()) {
     auto parsed_stage = ParseScanStage(stage);
-    if (!parsed_stage.ok()) return MakeError(ErrorCode::kParse, source + ": $.stage: " + parsed_stage.error().message);
+    if (!parsed_stage.ok())
+      return MakeError(ErrorCode::kParse, source + ": $.stage: " + parsed_stage.error().message);
     p.state.stage = *parsed_stage;
   }
   ReadTagList(r, j, "fine_done_tags", &p.state.fine_done_tags);
@@ -90,14 +91,16 @@ Result<PartialCapture> PartialCaptureFromJson(const std::string& text, const std
 Status SavePartialCapture(const std::filesystem::path& dir, const PartialCapture& partial) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) return MakeError(ErrorCode::kIo, dir.string() + ": cannot create the output folder: " + ec.message());
+  if (ec)
+    return MakeError(ErrorCode::kIo, dir.string() + ": cannot create the output folder: " + ec.message());
   return WriteFileAtomically(dir / kPartialCaptureFile, PartialCaptureToJson(partial));
 }
 
 Result<PartialCapture> LoadPartialCapture(const std::filesystem::path& dir) {
   const std::filesystem::path path = dir / kPartialCaptureFile;
   if (!std::filesystem::exists(path))
-    return MakeError(ErrorCode::kNotFound, path.string() + ": no interrupted capture to resume in this folder");
+    return MakeError(ErrorCode::kNotFound,
+                     path.string() + ": no interrupted capture to resume in this folder");
   auto text = ReadFile(path);
   if (!text.ok()) return text.error();
   return PartialCaptureFromJson(*text, path.string());
@@ -106,7 +109,9 @@ Result<PartialCapture> LoadPartialCapture(const std::filesystem::path& dir) {
 Status RemovePartialCapture(const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::remove(dir / kPartialCaptureFile, ec);
-  if (ec) return MakeError(ErrorCode::kIo, (dir / kPartialCaptureFile).string() + ": cannot remove: " + ec.message());
+  if (ec)
+    return MakeError(ErrorCode::kIo,
+                     (dir / kPartialCaptureFile).string() + ": cannot remove: " + ec.message());
   return Status::Ok();
 }
 

@@ -1,10 +1,9 @@
 #include "plantshadow/capture/resume.h"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
-
-#include <gtest/gtest.h>
 
 #include "plantshadow/core/atomic_file.h"
 #include "plantshadow/core/units.h"
@@ -27,8 +26,9 @@ class DyingCamera final : public PtzCamera {
   void Arm(int moves) { left_ = moves; }
   Status MoveAbsolute(const PtzPosition& target, double speed) override {
     if (left_ && (*left_)-- <= 0)
-      return MakeError(ErrorCode::kTimeout, "vapix://op@10.0.0.5:80: ptz.cgi move: no answer after 3 attempts "
-                                            "(last reply: HTTP 503 \"busy\")");
+      return MakeError(ErrorCode::kTimeout,
+                       "vapix://op@10.0.0.5:80: ptz.cgi move: no answer after 3 attempts "
+                       "(last reply: HTTP 503 \"busy\")");
     return inner_.MoveAbsolute(target, speed);
   }
   Status WaitUntilIdle(double timeout_s) override { return inner_.WaitUntilIdle(timeout_s); }
@@ -82,7 +82,8 @@ TEST(ResumableCapture, AnInterruptedCaptureKeepsItsMeasurementsAndResumesToTheSa
   partial.plant_yaml = "name: x\n";
   partial.failure = message;
   partial.state = saved;
-  const auto dir = std::filesystem::temp_directory_path() / ("plantshadow_resume_test_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("plantshadow_resume_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   ASSERT_TRUE(SavePartialCapture(dir, partial).ok());
   auto loaded = LoadPartialCapture(dir);

@@ -70,8 +70,8 @@ std::vector<std::string> HiddenTags(const Plant& plant) {
   const Eigen::Vector3d eye = *plant.camera.approximate_position;
   for (const Landmark& l : plant.landmarks)
     if (auto blocker = BlockerOfSight(plant, eye, l.position))
-      out.push_back("landmark " + l.id + " (tag " + std::to_string(l.tag_id) + ") is hidden from the camera by " +
-                    *blocker);
+      out.push_back("landmark " + l.id + " (tag " + std::to_string(l.tag_id) +
+                    ") is hidden from the camera by " + *blocker);
   for (const Facility& f : plant.facilities) {
     if (!f.expected_plant_from_facility) continue;
     const Eigen::Vector3d mark = *f.expected_plant_from_facility * f.facility_from_marker.position;

@@ -12,11 +12,10 @@
 // (scan/guided_search.h); `plant check` to warn about a hidden tag.
 #pragma once
 
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "plantshadow/plant/plant.h"
 

@@ -50,7 +50,8 @@ TEST(BlockerOfSight, ReportsTheBlockerNearestTheEye) {
   // From x = 12 toward x = 2 at 1 m: the column (x 9.8..10.2) comes before the shelf.
   EXPECT_EQ(BlockerOfSight(plant, {12.0, 5.0, 1.0}, {2.0, 5.0, 1.0}).value_or("clear"), "column C1");
   // From x = 0 toward x = 12: the shelf first.
-  EXPECT_EQ(BlockerOfSight(plant, {0.0, 5.0, 1.0}, {12.0, 5.0, 1.0}).value_or("clear"), "facility S1 (Shelf 1)");
+  EXPECT_EQ(BlockerOfSight(plant, {0.0, 5.0, 1.0}, {12.0, 5.0, 1.0}).value_or("clear"),
+            "facility S1 (Shelf 1)");
 }
 
 }  // namespace

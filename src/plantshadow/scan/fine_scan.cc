@@ -183,7 +183,7 @@ Result<FineScanResult> FastFineScan(ScanContext& ctx, const std::map<int, RoughH
   }
 
   auto pos = ctx.camera.GetPosition();
-  if (!pos.ok()) return pos.error().WithContext("fine scan");
+  if (!pos.ok()) return pos.error();
   std::vector<CameraTarget> targets;
   for (const auto& v : views) targets.push_back({v.aim, v.zoom});
   const std::vector<int> order = PlanVisitOrder({{pos->pan, pos->tilt}, pos->zoom}, targets, SlewOf(ctx.camera));
@@ -195,9 +195,9 @@ Result<FineScanResult> FastFineScan(ScanContext& ctx, const std::map<int, RoughH
   auto observe = [&](const FineView& view) -> Status {
     PS_RETURN_IF_ERROR(Approach(ctx.camera, view.aim, view.zoom, offset, options.slew_speed, options.approach_speed));
     auto frame = ctx.camera.GrabFrame();
-    if (!frame.ok()) return frame.error().WithContext("fine scan");
+    if (!frame.ok()) return frame.error();
     auto detections = ctx.detector.Detect(frame->image);
-    if (!detections.ok()) return detections.error().WithContext("fine scan");
+    if (!detections.ok()) return detections.error();
     ChargeAnalysisTime(ctx.camera, options.analysis_time_s);
     ++result.views;
     std::vector<TagObservation> observed;

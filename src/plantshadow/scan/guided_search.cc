@@ -82,7 +82,8 @@ std::vector<LandmarkPrediction> PredictLandmarks(const ScanContext& ctx, const E
 
 }  // namespace
 
-std::optional<MarkPrediction> PredictMarks(const ScanContext& ctx, const std::map<int, RoughHit>& landmark_hits,
+std::optional<MarkPrediction> PredictMarks(const ScanContext& ctx,
+                                           const std::map<int, RoughHit>& landmark_hits,
                                            const GuidedSearchOptions& options) {
   std::vector<LandmarkObservation> landmarks;
   for (const auto& [id, hit] : landmark_hits) {
@@ -126,7 +127,8 @@ std::optional<MarkPrediction> PredictMarks(const ScanContext& ctx, const std::ma
 }
 
 Status GuidedSearchOptions::Check() const {
-  if (!(min_quad_px >= 8.0)) return MakeError(ErrorCode::kInvalidArgument, "guided search: min_quad_px must be >= 8");
+  if (!(min_quad_px >= 8.0))
+    return MakeError(ErrorCode::kInvalidArgument, "guided search: min_quad_px must be >= 8");
   if (!(overlap >= 0.0 && overlap < 0.9) || !(speed > 0.0 && speed <= 1.0) || min_landmarks < 3)
     return MakeError(ErrorCode::kInvalidArgument, "guided search: bad overlap, speed or min_landmarks");
   return Status::Ok();
@@ -136,7 +138,8 @@ Result<GuidedSearchResult> GuidedSearch(ScanContext& ctx, const GuidedSearchOpti
   PS_RETURN_IF_ERROR(options.Check());
   GuidedSearchResult result;
   const double start = ctx.camera.clock().Now();
-  if (!ctx.plant.camera.approximate_position || static_cast<int>(ctx.plant.landmarks.size()) < options.min_landmarks) {
+  if (!ctx.plant.camera.approximate_position ||
+      static_cast<int>(ctx.plant.landmarks.size()) < options.min_landmarks) {
     LogDebug("guided search: no approximate camera position or too few landmarks; scanning blind");
     return result;
   }

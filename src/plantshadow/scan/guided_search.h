@@ -31,8 +31,8 @@
 namespace plantshadow {
 
 struct GuidedSearchOptions {
-  double min_quad_px = 20.0;      // landmark views: the quad must span this
-  double overlap = 0.2;           // of the ring sweep's views
+  double min_quad_px = 20.0;  // landmark views: the quad must span this
+  double overlap = 0.2;       // of the ring sweep's views
   double speed = 1.0;
   int min_landmarks = 3;
   Status Check() const;
@@ -62,7 +62,8 @@ struct MarkPrediction {
   // planned layout (plant/line_of_sight.h), tag -> why, for people; not in `hits`.
   std::map<int, std::string> hidden;
 };
-std::optional<MarkPrediction> PredictMarks(const ScanContext& ctx, const std::map<int, RoughHit>& landmark_hits,
+std::optional<MarkPrediction> PredictMarks(const ScanContext& ctx,
+                                           const std::map<int, RoughHit>& landmark_hits,
                                            const GuidedSearchOptions& options);
 
 }  // namespace plantshadow

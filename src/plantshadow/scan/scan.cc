@@ -53,7 +53,8 @@ Status ScanOptions::Check() const {
   PS_RETURN_IF_ERROR(rough.Check());
   PS_RETURN_IF_ERROR(fast.Check());
   PS_RETURN_IF_ERROR(paper.Check());
-  if (!(angular_sigma > 0.0)) return MakeError(ErrorCode::kInvalidArgument, "scan: angular_sigma must be > 0");
+  if (!(angular_sigma > 0.0))
+    return MakeError(ErrorCode::kInvalidArgument, "scan: angular_sigma must be > 0");
   if (!(pixel_sigma >= 0.0)) return MakeError(ErrorCode::kInvalidArgument, "scan: pixel_sigma must be >= 0");
   return Status::Ok();
 }
@@ -66,7 +67,7 @@ ScanOptions DefaultScanOptions(ScanStrategy strategy) {
   o.angular_sigma = DegToRad(std::sqrt(0.02 * 0.02 + 0.01 * 0.01) / std::sqrt(12.0));
   if (strategy == ScanStrategy::kPaper) {
     o.rough.fixed_zoom = o.paper_rough_zoom;
-    o.rough.analysis_time_s = o.paper_analysis_time_s;
+    o.rough.analysis_time_s = o.paper_rough_analysis_time_s;
     o.rough.centre_each_tag = true;
     o.rough.pattern = RoughPattern::kPaperRows;
     o.rough.quad_decimate = 1.0;  // full-resolution detection, as the paper's system reads its frames
@@ -77,21 +78,27 @@ ScanOptions DefaultScanOptions(ScanStrategy strategy) {
 
 const char* ToString(ScanStage stage) {
   switch (stage) {
-    case ScanStage::kSearch: return "search";
-    case ScanStage::kFine: return "fine";
-    case ScanStage::kMissingSearch: return "missing-search";
-    case ScanStage::kMissingFine: return "missing-fine";
-    case ScanStage::kDone: return "done";
+    case ScanStage::kSearch:
+      return "search";
+    case ScanStage::kFine:
+      return "fine";
+    case ScanStage::kMissingSearch:
+      return "missing-search";
+    case ScanStage::kMissingFine:
+      return "missing-fine";
+    case ScanStage::kDone:
+      return "done";
   }
   return "";
 }
 
 Result<ScanStage> ParseScanStage(const std::string& name) {
-  for (ScanStage stage : {ScanStage::kSearch, ScanStage::kFine, ScanStage::kMissingSearch, ScanStage::kMissingFine,
-                          ScanStage::kDone})
+  for (ScanStage stage : {ScanStage::kSearch, ScanStage::kFine, ScanStage::kMissingSearch,
+                          ScanStage::kMissingFine, ScanStage::kDone})
     if (name == ToString(stage)) return stage;
-  return MakeError(ErrorCode::kInvalidArgument,
-                   "scan stage \"" + name + "\": expected search, fine, missing-search, missing-fine or done");
+  return MakeError(
+      ErrorCode::kInvalidArgument,
+      "scan stage \"" + name + "\": expected search, fine, missing-search, missing-fine or done");
 }
 
 Result<Observations> RunScan(ScanContext& ctx, const ScanOptions& options) {
@@ -154,8 +161,9 @@ Result<Observations> RunScan(ScanContext& ctx, const ScanOptions& options, ScanS
       obs.fine_scan_seconds = base + (ctx.camera.clock().Now() - start);
       return save();
     };
-    auto fine = options.strategy == ScanStrategy::kPaper ? PaperFineScan(ctx, pending, options.paper, after_view)
-                                                         : FastFineScan(ctx, pending, options.fast, after_view);
+    auto fine = options.strategy == ScanStrategy::kPaper
+                    ? PaperFineScan(ctx, pending, options.paper, after_view)
+                    : FastFineScan(ctx, pending, options.fast, after_view);
     if (!fine.ok()) return fine.error();
     obs.fine_scan_seconds = base + fine->seconds;
     unknown.insert(fine->unknown_tags.begin(), fine->unknown_tags.end());
@@ -182,7 +190,8 @@ Result<Observations> RunScan(ScanContext& ctx, const ScanOptions& options, ScanS
         obs.hidden_tags.clear();
         for (const auto& [id, why] : prediction->hidden) {
           obs.hidden_tags.push_back(id);
-          if (state->fine_done_tags.empty()) LogInfo("tag " + std::to_string(id) + ": " + why + " at the planned layout");
+          if (state->fine_done_tags.empty())
+            LogInfo("tag " + std::to_string(id) + ": " + why + " at the planned layout");
         }
       }
     }
@@ -214,7 +223,8 @@ Result<Observations> RunScan(ScanContext& ctx, const ScanOptions& options, ScanS
     std::map<int, RoughHit> hits;
     for (const TagObservation& s : obs.tags)
       if (s.phase == "rough" && found.count(s.tag_id)) hits[s.tag_id] = HitFromSighting(ctx, s);
-    if (Status fine = fine_scan(hits); !fine.ok()) return fine.error().WithContext("fine scan of what the rough scan found");
+    if (Status fine = fine_scan(hits); !fine.ok())
+      return fine.error().WithContext("fine scan of what the rough scan found");
     PS_RETURN_IF_ERROR(advance(ScanStage::kDone));
   }
   UpdateMissingTags(ctx, &obs);

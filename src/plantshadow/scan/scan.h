@@ -48,8 +48,12 @@ struct ScanOptions {
   RoughScanOptions rough;
   FastFineScanOptions fast;
   PaperFineScanOptions paper;
-  // The paper's computer: image analysis per frame (charged to a virtual clock).
-  double paper_analysis_time_s = 0.5;
+  // The paper's computer: image analysis per frame (charged to a virtual clock):
+  // an MJPEG part decoded and libapriltag at its Python bindings' defaults (one
+  // thread), measured here on paper-line's frames (docs/scan.md) — at full
+  // resolution for the rough scan's frames, at decimation 2 for the fine scan's.
+  double paper_analysis_time_s = 0.04;
+  double paper_rough_analysis_time_s = 0.175;
   double paper_rough_zoom = 2222.0;
   // Angular σ of one fine observation (radians) and corner σ (pixels), recorded
   // for the solve: from the camera profile's repeatability at the approach speed.
@@ -69,8 +73,8 @@ Result<ScanStage> ParseScanStage(const std::string& name);
 struct ScanState {
   ScanStage stage = ScanStage::kSearch;  // the first stage not yet completed
   std::vector<int> fine_done_tags;       // of the current fine stage: tags whose view was taken (seen or not)
-  std::vector<int> search_tags;          // found by the missing-tag rough scan (its sightings are in observations)
-  Observations observations;             // everything measured so far
+  std::vector<int> search_tags;  // found by the missing-tag rough scan (its sightings are in observations)
+  Observations observations;     // everything measured so far
 };
 // Called after every stage and every fine view with the state so far; an error
 // it returns ends the scan.
