@@ -14,15 +14,13 @@
 // fine 8.14 s per marker); large-hall fast total <= 180 s and paper >= 1800 s.
 // Every capture must find every tag, else the run fails before any figure.
 #include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <random>
-
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "plantshadow/camera/camera_profile.h"
 #include "plantshadow/capture/capture.h"
@@ -63,11 +61,12 @@ Plant PerturbedTruth(const Plant& nominal, unsigned seed) {
   return truth;
 }
 
-// `paper_analysis_s` >= 0 replaces the paper strategy's per-frame analysis time
-// (an assumption, docs/scan.md) to show how the timing depends on it; the scan
-// is then run as RunCapture runs it, with that one option changed.
-Result<Run> Capture(const Plant& nominal, const Plant& truth, AprilTagDetector& detector, ScanStrategy strategy,
-                    SolveMethod method, double paper_analysis_s) {
+// The paper strategy's per-frame analysis times (assumptions, docs/scan.md):
+// values >= 0 replace the fine scan's (`analysis.x()`) and the rough scan's
+// (`analysis.y()`) to show how the timing depends on them; the scan is then run
+// as RunCapture runs it, with only those options changed.
+Result<Run> Capture(const Plant& nominal, const Plant& truth, AprilTagDetector& detector,
+                    ScanStrategy strategy, SolveMethod method, const Eigen::Vector2d& analysis) {
   const auto wall = std::chrono::steady_clock::now();
   auto camera = OpenCamera(truth, "", truth.simulation->seed);
   if (!camera.ok()) return camera.error();
@@ -75,13 +74,14 @@ Result<Run> Capture(const Plant& nominal, const Plant& truth, AprilTagDetector& 
   options.strategy = strategy;
   options.method = method;
   Result<CaptureResult> capture = MakeError(ErrorCode::kInternal, "no capture");
-  if (strategy == ScanStrategy::kPaper && paper_analysis_s >= 0.0) {
+  if (strategy == ScanStrategy::kPaper && (analysis.x() >= 0.0 || analysis.y() >= 0.0)) {
     const CameraProfile profile = DefaultCameraProfile();
     ScanContext ctx{**camera, detector, profile.zoom, profile.ApproachCorrection(), nominal, {}};
     ScanOptions scan = DefaultScanOptions(strategy);
     scan.angular_sigma = profile.ReadingSigma();
     scan.seed = truth.simulation->seed;
-    scan.rough.analysis_time_s = scan.paper.analysis_time_s = paper_analysis_s;
+    if (analysis.x() >= 0.0) scan.paper.analysis_time_s = analysis.x();
+    if (analysis.y() >= 0.0) scan.rough.analysis_time_s = analysis.y();
     auto observations = RunScan(ctx, scan);
     if (!observations.ok()) return observations.error();
     capture = SolveRecorded(nominal, *observations, method);
@@ -125,9 +125,11 @@ nlohmann::json Summarise(const std::string& name, const std::vector<Run>& runs) 
     total.push_back(r.total_s);
     wall.push_back(r.wall_s);
   }
-  std::printf("%-28s seeds %2zu  max XY %6.1f mm  max |yaw| %5.2f deg  RMS XY %5.1f mm  rough %6.1f s  fine %5.2f s/marker  total %7.1f s  (wall %5.1f s)\n",
-              name.c_str(), runs.size(), Median(xy), Median(yaw), Median(rms), Median(rough), Median(per),
-              Median(total), Median(wall));
+  std::printf(
+      "%-28s seeds %2zu  max XY %6.1f mm  max |yaw| %5.2f deg  RMS XY %5.1f mm  rough %6.1f s  fine %5.2f "
+      "s/marker  total %7.1f s  (wall %5.1f s)\n",
+      name.c_str(), runs.size(), Median(xy), Median(yaw), Median(rms), Median(rough), Median(per),
+      Median(total), Median(wall));
   return {{"case", name},
           {"seeds", runs.size()},
           {"max_xy_error_mm_median", Median(xy)},
@@ -147,17 +149,21 @@ int Main(int argc, char** argv) {
   bool large_paper = true;
   bool large = true;
   double paper_analysis_s = -1.0;
+  double paper_rough_analysis_s = -1.0;
   int first_seed = 1;
   bool verbose = false;
   app.add_option("--json", json_path, "Write the figures as JSON");
   app.add_option("--paper-analysis-s", paper_analysis_s,
-                 "Per-frame image analysis time of the paper strategy, s (default: its stated assumption, "
-                 "docs/scan.md); to see how the paper timing depends on it");
+                 "Per-frame image analysis time of the paper strategy's fine scan, s (default: its stated "
+                 "assumption, docs/scan.md); to see how the paper timing depends on it");
+  app.add_option("--paper-rough-analysis-s", paper_rough_analysis_s,
+                 "The same for the paper strategy's rough scan");
   app.add_option("--seeds", seeds, "paper-line seeds for fast + adjusted");
   app.add_option("--paper-seeds", paper_seeds, "paper-line seeds for paper + paper");
   app.add_flag("!--no-large-paper", large_paper, "Skip the paper strategy on large-hall");
   app.add_flag("!--no-large", large, "Skip large-hall");
-  app.add_option("--first-seed", first_seed, "First seed of each case (seeds first_seed, first_seed + 1, ...)");
+  app.add_option("--first-seed", first_seed,
+                 "First seed of each case (seeds first_seed, first_seed + 1, ...)");
   app.add_flag("-v,--verbose", verbose, "Log debug messages (the scans' steps)");
   CLI11_PARSE(app, argc, argv);
   if (verbose) SetLogLevel(LogLevel::kDebug);
@@ -173,7 +179,7 @@ int Main(int argc, char** argv) {
                        std::vector<Run>* runs) {
     for (int seed = first_seed; seed < first_seed + n; ++seed) {
       auto r = Capture(nominal, PerturbedTruth(nominal, static_cast<unsigned>(seed)), *detector, s, m,
-                       paper_analysis_s);
+                       Eigen::Vector2d(paper_analysis_s, paper_rough_analysis_s));
       if (!r.ok()) {
         std::cerr << name << " seed " << seed << ": " << r.error().ToString() << "\n";
         ok = false;
@@ -185,10 +191,12 @@ int Main(int argc, char** argv) {
         ok = false;
       }
       if (s == ScanStrategy::kPaper)
-        std::printf("  %s seed %d: rough %.1f s, fine %.2f s/marker, total %.1f s, max XY %.1f mm, max |yaw| %.2f deg "
-                    "(wall %.1f s)\n",
-                    name.c_str(), seed, r->rough_s, r->per_marker_s, r->total_s, r->max_xy_mm, r->max_yaw_deg,
-                    r->wall_s);
+        std::printf(
+            "  %s seed %d: rough %.1f s, fine %.2f s/marker, total %.1f s, max XY %.1f mm, max |yaw| %.2f "
+            "deg "
+            "(wall %.1f s)\n",
+            name.c_str(), seed, r->rough_s, r->per_marker_s, r->total_s, r->max_xy_mm, r->max_yaw_deg,
+            r->wall_s);
       runs->push_back(*r);
     }
   };
@@ -205,18 +213,20 @@ int Main(int argc, char** argv) {
   };
   if (!fast.empty()) {
     floor(jf["max_xy_error_mm_median"].get<double>() <= 15.0, "fast+adjusted median max XY <= 15 mm");
-    floor(jf["max_abs_yaw_error_deg_median"].get<double>() <= 0.5, "fast+adjusted median max |yaw| <= 0.5 deg");
+    floor(jf["max_abs_yaw_error_deg_median"].get<double>() <= 0.5,
+          "fast+adjusted median max |yaw| <= 0.5 deg");
   }
   if (!paper.empty()) {
     // Timing fidelity: the paper's figures (section 4.4, Figure 15), medians over seeds.
     const double rough = jp["rough_scan_s_median"].get<double>();
     const double per = jp["fine_scan_per_marker_s_median"].get<double>();
     char what[160];
-    std::snprintf(what, sizeof what, "paper strategy rough scan %.1f s within 180 s +-25 %% (%+.0f %%)", rough,
-                  100.0 * (rough / 180.0 - 1.0));
+    std::snprintf(what, sizeof what, "paper strategy rough scan %.1f s within 180 s +-25 %% (%+.0f %%)",
+                  rough, 100.0 * (rough / 180.0 - 1.0));
     floor(rough >= 0.75 * 180.0 && rough <= 1.25 * 180.0, what);
-    std::snprintf(what, sizeof what, "paper strategy fine scan %.2f s/marker within 8.14 s/marker +-25 %% (%+.0f %%)",
-                  per, 100.0 * (per / 8.14 - 1.0));
+    std::snprintf(what, sizeof what,
+                  "paper strategy fine scan %.2f s/marker within 8.14 s/marker +-25 %% (%+.0f %%)", per,
+                  100.0 * (per / 8.14 - 1.0));
     floor(per >= 0.75 * 8.14 && per <= 1.25 * 8.14, what);
   }
 

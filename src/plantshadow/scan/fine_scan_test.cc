@@ -35,7 +35,8 @@ TEST_P(PaperFineScanTest, CentresTagStartingOnEitherSideOfTheImageCentre) {
   const PanTilt truth = sim_test::AimAt(plant, Eigen::Vector3d(13.0, 7.5, 0.0));
   RoughHit hit;
   hit.tag_id = 0;
-  hit.aim = {truth.pan + DegToRad(GetParam().pan_error_deg), truth.tilt + DegToRad(GetParam().tilt_error_deg)};
+  hit.aim = {truth.pan + DegToRad(GetParam().pan_error_deg),
+             truth.tilt + DegToRad(GetParam().tilt_error_deg)};
   PaperFineScanOptions options;  // zoom 6000, approach 0.1 deg lower left, 0.01 deg steps at 1 %
   auto result = PaperFineScan(ctx, {{0, hit}}, options);
   ASSERT_TRUE(result.ok()) << result.error().ToString();

@@ -52,20 +52,24 @@ double Clamp(double v, double lo, double hi) { return std::max(lo, std::min(hi, 
 }  // namespace
 
 Status RoughScanOptions::Check() const {
-  if (!(min_quad_px >= 6.0)) return MakeError(ErrorCode::kInvalidArgument, "rough scan: min_quad_px must be >= 6");
+  if (!(min_quad_px >= 6.0))
+    return MakeError(ErrorCode::kInvalidArgument, "rough scan: min_quad_px must be >= 6");
   if (!(min_foreshortening > 0.0 && min_foreshortening <= 1.0))
     return MakeError(ErrorCode::kInvalidArgument, "rough scan: min_foreshortening must be in (0, 1]");
   if (!(overlap >= 0.0 && overlap < 0.9))
     return MakeError(ErrorCode::kInvalidArgument, "rough scan: overlap must be in [0, 0.9)");
-  if (!(speed > 0.0 && speed <= 1.0)) return MakeError(ErrorCode::kInvalidArgument, "rough scan: speed must be in (0, 1]");
-  if (!(fixed_zoom >= 0.0)) return MakeError(ErrorCode::kInvalidArgument, "rough scan: fixed_zoom must be >= 0");
+  if (!(speed > 0.0 && speed <= 1.0))
+    return MakeError(ErrorCode::kInvalidArgument, "rough scan: speed must be in (0, 1]");
+  if (!(fixed_zoom >= 0.0))
+    return MakeError(ErrorCode::kInvalidArgument, "rough scan: fixed_zoom must be >= 0");
   if (pattern == RoughPattern::kPaperRows && !(fixed_zoom > 0.0))
     return MakeError(ErrorCode::kInvalidArgument, "rough scan: the paper's rows need a fixed_zoom");
   if (max_views < 1) return MakeError(ErrorCode::kInvalidArgument, "rough scan: max_views must be >= 1");
   if (!(analysis_time_s >= 0.0))
     return MakeError(ErrorCode::kInvalidArgument, "rough scan: analysis_time_s must be >= 0");
   if (!(quad_decimate == 0.0 || quad_decimate >= 1.0))
-    return MakeError(ErrorCode::kInvalidArgument, "rough scan: quad_decimate must be 0 (the detector's) or >= 1");
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "rough scan: quad_decimate must be 0 (the detector's) or >= 1");
   return Status::Ok();
 }
 
@@ -135,7 +139,8 @@ std::vector<RoughView> PlanRoughScan(const Plant& plant, const ZoomModel& zoom, 
     const double theta_hi = theta_lo + span;
     const double centre = std::min(theta_lo + span / 2.0, kHalfPi);
     const double view_width = 2.0 * std::atan(half_w / f) * (1.0 - options.overlap);
-    const int n = std::max(1, static_cast<int>(std::ceil(2.0 * kPi * std::sin(std::min(theta_hi, kHalfPi)) / view_width)));
+    const int n = std::max(
+        1, static_cast<int>(std::ceil(2.0 * kPi * std::sin(std::min(theta_hi, kHalfPi)) / view_width)));
     for (int i = 0; i < n && static_cast<int>(views.size()) < options.max_views; ++i) {
       const int k = increasing ? i : n - 1 - i;
       PanTilt true_dir{WrapAngle(2.0 * kPi * k / n), centre - kHalfPi};
@@ -230,9 +235,10 @@ Result<RoughScanResult> RunRoughScan(ScanContext& ctx, const RoughScanOptions& o
                 ctx.camera.clock().Now() - start, -1.0});
   }
   result.seconds = ctx.camera.clock().Now() - start;
-  LogDebug("rough scan: " + std::to_string(result.views_taken) + " of " + std::to_string(result.views_planned) +
-           " views, " + std::to_string(frames) + " frames, " + std::to_string(result.hits.size()) + " of " +
-           std::to_string(expected.size()) + " tags, " + std::to_string(result.seconds) + " s");
+  LogDebug("rough scan: " + std::to_string(result.views_taken) + " of " +
+           std::to_string(result.views_planned) + " views, " + std::to_string(frames) + " frames, " +
+           std::to_string(result.hits.size()) + " of " + std::to_string(expected.size()) + " tags, " +
+           std::to_string(result.seconds) + " s");
   return result;
 }
 

@@ -5,14 +5,13 @@
 // plant can have is covered. Each ring has its own zoom: the lowest at which
 // the farthest tag the ring can see (from the hall's size and the camera's
 // approximate position), foreshortened as a face-up mark is at that angle,
-// still spans `min_quad_px` pixels, so near rings are wide and far rings zoomed. Views of a ring are spaced by the field of view
-// less `overlap`; rings alternate pan direction (a serpentine) to keep slews short.
-// The paper's rough scan (`pattern = kPaperRows`, with `fixed_zoom`; Hermann
-// et al. 2023, section 4.3) is planned as the paper describes it instead: both
-// axes start at 0 deg (tilt 0 is the horizon), pan turns on by the image's
-// horizontal aperture angle until a full rotation is done, then tilt turns down
-// by the vertical aperture angle to the next row, until the row that reaches
-// tilt -90 deg; no overlap, every row a full rotation, set angles as commanded.
+// still spans `min_quad_px` pixels, so near rings are wide and far rings zoomed. Views of a ring are spaced
+// by the field of view less `overlap`; rings alternate pan direction (a serpentine) to keep slews short. The
+// paper's rough scan (`pattern = kPaperRows`, with `fixed_zoom`; Hermann et al. 2023, section 4.3) is planned
+// as the paper describes it instead: both axes start at 0 deg (tilt 0 is the horizon), pan turns on by the
+// image's horizontal aperture angle until a full rotation is done, then tilt turns down by the vertical
+// aperture angle to the next row, until the row that reaches tilt -90 deg; no overlap, every row a full
+// rotation, set angles as commanded.
 //
 // Run (RunRoughScan): visits the views, detects, and keeps per tag the sighting
 // nearest its image centre, converted to the direction the camera must be set
@@ -38,11 +37,11 @@ enum class RoughPattern {
 
 struct RoughScanOptions {
   RoughPattern pattern = RoughPattern::kRings;
-  double min_quad_px = 18.0;  // smallest quad edge the detector reads reliably at a glance
-  double min_foreshortening = 0.6;   // lower bound of the cos(polar angle) a face-up mark is shrunk by
-  double overlap = 0.2;       // fraction of a view's width shared with its neighbour
-  double speed = 1.0;         // slew speed fraction
-  double fixed_zoom = 0.0;    // > 0: one zoom for every ring (the paper's 2222)
+  double min_quad_px = 18.0;        // smallest quad edge the detector reads reliably at a glance
+  double min_foreshortening = 0.6;  // lower bound of the cos(polar angle) a face-up mark is shrunk by
+  double overlap = 0.2;             // fraction of a view's width shared with its neighbour
+  double speed = 1.0;               // slew speed fraction
+  double fixed_zoom = 0.0;          // > 0: one zoom for every ring (the paper's 2222)
   int max_views = 600;
   bool stop_when_all_found = true;
   // The paper's rough scan centres each newly found tag and reads the angles

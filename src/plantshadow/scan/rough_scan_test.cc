@@ -60,7 +60,8 @@ TEST(PaperRoughScan, FindsTheFarWallLandmarksOfPaperLine) {
     ASSERT_TRUE(result->hits.count(id)) << "landmark tag " << id << " not found";
     const RoughHit& hit = result->hits.at(id);
     double edge_px = 0.0;
-    for (int c = 0; c < 4; ++c) edge_px += (hit.sighting.corners[(c + 1) % 4] - hit.sighting.corners[c]).norm() / 4;
+    for (int c = 0; c < 4; ++c)
+      edge_px += (hit.sighting.corners[(c + 1) % 4] - hit.sighting.corners[c]).norm() / 4;
     EXPECT_LT(edge_px, 14.0) << "not a far tag: " << id;
     // Look at the aim with the fine scan's zoom, entering from below like it.
     const double zoom = defaults.paper.zoom;
