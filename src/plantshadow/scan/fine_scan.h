@@ -17,9 +17,14 @@
 //   the zoom; still missing, it is reported missing.
 //
 // `paper` (PaperFineScan; Hermann et al. 2023, section 4.3): per tag, set the
-//   fine zoom, move to the lower left of the tag's centre, then step pan and
-//   tilt by `step_deg` at `speed` until the tag's centre is at the image
-//   centre (within half a step); each step is a command, a settle and a frame.
+//   fine zoom, move to `approach_offset_deg` lower left of the tag's rough
+//   direction, then step pan (while the tag is right of the image centre by
+//   more than half a step), then tilt (while above), by `step_deg` at `speed`;
+//   each step is a command, a settle and a frame. A tag seen left of / below the
+//   centre before that axis has stepped (the rough direction was off by more
+//   than the offset) is approached again from the lower left of where it is
+//   seen (at most `max_approaches` in all); past the centre after stepping, it
+//   is centred (the step's own scatter). docs/scan.md has the assumptions.
 //
 // Both append TagObservation{phase = "fine"} for every expected tag seen in a
 // final view, and list the tags they could not observe. After every view that
@@ -57,7 +62,7 @@ struct PaperFineScanOptions {
   double step_deg = 0.01;
   double speed = 0.01;
   double slew_speed = 1.0;
-  int max_steps = 200;           // per axis
+  int max_steps = 200;  // per axis
   // Approaches from the lower left per tag: the first, and one more each time the
   // tag is seen left of or below the image centre (PaperFineScan).
   int max_approaches = 4;
