@@ -101,7 +101,9 @@ Result<HttpResponse> HttpClient::Perform(const std::string& step, const std::str
       backoff *= options_.backoff_factor;
     }
     HttpResponse response;
-    curl_easy_reset(curl);
+    // No curl_easy_reset between requests: it drops the handle's Digest state,
+    // so every request paid a 401 challenge round trip first. The options below
+    // are set anew each time; GET clears the POST ones.
     curl_easy_setopt(curl, CURLOPT_URL, url.c_str());
     curl_easy_setopt(curl, CURLOPT_NOSIGNAL, 1L);
     curl_easy_setopt(curl, CURLOPT_TIMEOUT_MS, Millis(options_.timeout_s));
@@ -119,6 +121,8 @@ Result<HttpResponse> HttpClient::Perform(const std::string& step, const std::str
       curl_easy_setopt(curl, CURLOPT_HTTPAUTH, auth);
     }
     curl_slist* header_list = nullptr;
+    curl_easy_setopt(curl, CURLOPT_HTTPHEADER, nullptr);
+    if (body == nullptr) curl_easy_setopt(curl, CURLOPT_HTTPGET, 1L);
     if (body != nullptr) {
       curl_easy_setopt(curl, CURLOPT_POST, 1L);
       curl_easy_setopt(curl, CURLOPT_POSTFIELDS, body->data());
