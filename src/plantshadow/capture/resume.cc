@@ -3,29 +3,13 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <system_error>
-#include <vector>
 
 #include "plantshadow/core/atomic_file.h"
 #include "plantshadow/core/json_reader.h"
 
 namespace plantshadow {
-namespace {
 
 using json = nlohmann::json;
-
-void ReadTagList(JsonReader& r, const json& j, const char* field, std::vector<int>* out) {
-  if (const json* list = r.Array(j, "$", field)) {
-    for (size_t i = 0; i < list->size(); ++i) {
-      if (!(*list)[i].is_number_integer()) {
-        r.Fail(std::string("$.") + field + "[" + std::to_string(i) + "]", "expected a tag id (an integer)");
-        break;
-      }
-      out->push_back((*list)[i].get<int>());
-    }
-  }
-}
-
-}  // namespace
 
 std::string PartialCaptureToJson(const PartialCapture& p) {
   json j;
@@ -78,8 +62,8 @@ Result<PartialCapture> PartialCaptureFromJson(const std::string& text, const std
       return MakeError(ErrorCode::kParse, source + ": $.stage: " + parsed_stage.error().message);
     p.state.stage = *parsed_stage;
   }
-  ReadTagList(r, j, "fine_done_tags", &p.state.fine_done_tags);
-  ReadTagList(r, j, "search_tags", &p.state.search_tags);
+  p.state.fine_done_tags = r.IntList(j, "$", "fine_done_tags");
+  p.state.search_tags = r.IntList(j, "$", "search_tags");
   const json* observations = r.Field(j, "$", "observations");
   if (r.error()) return *r.error();
   auto obs = ObservationsFromJson(observations->dump(), source + ": $.observations");

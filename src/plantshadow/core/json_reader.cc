@@ -66,6 +66,20 @@ const JsonReader::json* JsonReader::Array(const json& obj, const std::string& pa
   return v;
 }
 
+std::vector<int> JsonReader::IntList(const json& obj, const std::string& path, const char* key) {
+  std::vector<int> out;
+  const json* a = Array(obj, path, key);
+  if (!a) return out;
+  for (size_t i = 0; i < a->size(); ++i) {
+    if (!(*a)[i].is_number_integer()) {
+      Fail(path + "." + key + "[" + std::to_string(i) + "]", "expected an integer tag id");
+      return out;
+    }
+    out.push_back((*a)[i].get<int>());
+  }
+  return out;
+}
+
 const JsonReader::json* JsonReader::Fail(const std::string& path, const std::string& what) {
   if (!error_) error_ = MakeError(ErrorCode::kParse, source_ + ": " + path + ": " + what);
   return nullptr;

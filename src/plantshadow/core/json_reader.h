@@ -8,6 +8,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -32,6 +33,8 @@ class JsonReader {
   int Int(const json& obj, const std::string& path, const char* key);
   // A list field; nullptr (and an error) if it is missing or not a list.
   const json* Array(const json& obj, const std::string& path, const char* key);
+  // A list of integers (tag ids); the first element that is not one is the error.
+  std::vector<int> IntList(const json& obj, const std::string& path, const char* key);
 
   template <int N>
   Eigen::Matrix<double, N, 1> Vector(const json& obj, const std::string& path, const char* key) {

@@ -36,5 +36,18 @@ TEST(JsonReader, ShapeErrors) {
   EXPECT_FALSE(JsonReader::Parse("{", "h.json").ok());
 }
 
+TEST(JsonReader, IntListNamesTheFirstElementThatIsNotAnInteger) {
+  auto doc = JsonReader::Parse(R"({"ids": [3, 1, 4], "bad": [2, 7.5, 1], "none": 5})", "t.json");
+  ASSERT_TRUE(doc.ok());
+  JsonReader r("t.json");
+  EXPECT_EQ(r.IntList(*doc, "$", "ids"), (std::vector<int>{3, 1, 4}));
+  EXPECT_FALSE(r.error().has_value());
+  EXPECT_EQ(r.IntList(*doc, "$", "bad"), std::vector<int>{2});
+  EXPECT_EQ(r.error()->message, "t.json: $.bad[1]: expected an integer tag id");
+  JsonReader r2("t.json");
+  EXPECT_TRUE(r2.IntList(*doc, "$", "none").empty());
+  EXPECT_EQ(r2.error()->message, "t.json: $.none: expected a list");
+}
+
 }  // namespace
 }  // namespace plantshadow

@@ -15,20 +15,6 @@ json IntrinsicsToJson(const Intrinsics& k) {
 
 json PixelToJson(const Eigen::Vector2d& p) { return json::array({p.x(), p.y()}); }
 
-std::vector<int> ReadIntList(JsonReader& r, const json& obj, const std::string& path, const char* key) {
-  std::vector<int> out;
-  const json* a = r.Array(obj, path, key);
-  if (!a) return out;
-  for (size_t i = 0; i < a->size(); ++i) {
-    if (!(*a)[i].is_number_integer()) {
-      r.Fail(path + "." + key + "[" + std::to_string(i) + "]", "expected an integer tag id");
-      return out;
-    }
-    out.push_back((*a)[i].get<int>());
-  }
-  return out;
-}
-
 }  // namespace
 
 std::string ObservationsToJson(const Observations& obs) {
@@ -133,13 +119,15 @@ Result<Observations> ObservationsFromJson(const std::string& text, const std::st
       for (int c = 0; c < 4; ++c) t.corners[static_cast<size_t>(c)] = corners.row(c).transpose();
       t.decision_margin = r.Number(jt, p, "decision_margin");
       t.camera_time = r.Number(jt, p, "camera_time_s");
-      if (!r.error() && t.phase != "rough" && t.phase != "fine") r.Fail(p + ".phase", "expected \"rough\" or \"fine\"");
+      if (!r.error() && t.phase != "rough" && t.phase != "fine")
+        r.Fail(p + ".phase", "expected \"rough\" or \"fine\"");
       obs.tags.push_back(t);
     }
   }
-  obs.unknown_tags = ReadIntList(r, j, "$", "unknown_tags");
-  obs.missing_tags = ReadIntList(r, j, "$", "missing_tags");
-  if (j.contains("hidden_tags")) obs.hidden_tags = ReadIntList(r, j, "$", "hidden_tags");  // optional (added in v1.1)
+  obs.unknown_tags = r.IntList(j, "$", "unknown_tags");
+  obs.missing_tags = r.IntList(j, "$", "missing_tags");
+  if (j.contains("hidden_tags"))
+    obs.hidden_tags = r.IntList(j, "$", "hidden_tags");  // optional (added in v1.1)
   if (r.error()) return *r.error();
   return obs;
 }
