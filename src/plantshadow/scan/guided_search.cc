@@ -189,15 +189,9 @@ Result<GuidedSearchResult> GuidedSearch(ScanContext& ctx, const GuidedSearchOpti
   ctx.Report({"rough", static_cast<int>(result.hits.size()), static_cast<int>(ctx.ExpectedTags().size()),
               ctx.camera.clock().Now() - start, -1.0});
 
-  // 3. The rough camera pose, then every expected mark's direction.
   LogDebug("guided search: " + std::to_string(result.hits.size()) + " of " +
            std::to_string(ctx.plant.landmarks.size()) + " landmarks seen in " + std::to_string(result.views) +
            " views");
-  if (auto prediction = PredictMarks(ctx, result.hits, options)) {
-    result.pose_known = true;
-    result.plant_from_camera = prediction->plant_from_camera;
-    for (const auto& [id, hit] : prediction->hits) result.hits[id] = hit;
-  }
   result.seconds = ctx.camera.clock().Now() - start;
   return result;
 }

@@ -10,13 +10,15 @@
 //      pan_i = gamma - alpha_i, which gives gamma.
 //   2. Every other landmark is looked for at its predicted direction (then in a
 //      3 x 3 neighbourhood of views if it is not there).
-//   3. With three or more landmarks the camera pose is solved from these rough
-//      sightings (adjusted resection), and every facility with an expected pose
-//      gets a predicted aim: the expected mark position seen from that pose.
-// The result feeds the fine scan directly. Tags it could not predict or that
-// the fine scan does not find where predicted are left to the rough scan.
-// Without an approximate camera position or with fewer than three landmarks
-// found it reports `pose_known = false` and the caller scans blind.
+//   3. (PredictMarks) With three or more landmarks the camera pose is solved
+//      from these rough sightings (adjusted resection), and every facility with
+//      an expected pose gets a predicted aim: the expected mark position seen
+//      from that pose.
+// GuidedSearch does steps 1 and 2; RunScan (scan.h) calls PredictMarks on the
+// recorded sightings, so a fresh and a resumed scan aim alike. Tags it could
+// not predict, or that the fine scan does not find where predicted, are left to
+// the rough scan. Without an approximate camera position, GuidedSearch returns
+// no sightings and the caller scans blind.
 #pragma once
 
 #include <map>
@@ -39,17 +41,15 @@ struct GuidedSearchOptions {
 };
 
 struct GuidedSearchResult {
-  std::map<int, RoughHit> hits;  // landmarks seen (with sightings) and predicted marks (predicted = true)
+  std::map<int, RoughHit> hits;  // landmarks seen, with their sightings
   std::set<int> unknown_tags;
-  bool pose_known = false;
-  Rigid3d plant_from_camera;  // rough, when pose_known
   int views = 0;
   double seconds = 0.0;
 };
 
 Result<GuidedSearchResult> GuidedSearch(ScanContext& ctx, const GuidedSearchOptions& options);
 
-// Step 3 alone: the rough camera pose from landmark sightings (hits keyed by tag
+// Step 3: the rough camera pose from landmark sightings (hits keyed by tag
 // id; predicted hits and tags that are not landmarks are ignored) and every
 // expected mark's predicted aim, except for marks hidden at the planned layout.
 // Deterministic in its input, so a resumed scan

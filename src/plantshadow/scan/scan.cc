@@ -140,7 +140,6 @@ Result<Observations> RunScan(ScanContext& ctx, const ScanOptions& options, ScanS
   auto record_rough = [&](const std::map<int, RoughHit>& hits, double seconds, std::vector<int>* found) {
     obs.rough_scan_seconds += seconds;
     for (const auto& [id, hit] : hits) {
-      if (hit.predicted) continue;
       obs.tags.push_back(hit.sighting);
       if (found) found->push_back(id);
     }
