@@ -4,28 +4,21 @@
 #include <cmath>
 #include <limits>
 
+#include "plantshadow/geometry/line_box.h"
+
 namespace plantshadow {
 namespace {
 
 // Entry parameter of the segment p + t d, t in [0, t_max], into the box
-// [lo, hi] (slab test), or +inf if it misses.
+// [lo, hi], or +inf if it misses.
 double EnterBox(const Eigen::Vector3d& p, const Eigen::Vector3d& d, const Eigen::Vector3d& lo,
                 const Eigen::Vector3d& hi, double t_max) {
   double t0 = 0.0;
-  double t1 = t_max;
-  for (int i = 0; i < 3; ++i) {
-    if (std::abs(d[i]) < 1e-12) {
-      if (p[i] < lo[i] || p[i] > hi[i]) return std::numeric_limits<double>::infinity();
-      continue;
-    }
-    double a = (lo[i] - p[i]) / d[i];
-    double b = (hi[i] - p[i]) / d[i];
-    if (a > b) std::swap(a, b);
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, b);
-    if (t0 > t1) return std::numeric_limits<double>::infinity();
-  }
-  return t0;
+  double t1 = 0.0;
+  if (!LineBoxInterval(p, d, lo, hi, &t0, &t1)) return std::numeric_limits<double>::infinity();
+  t0 = std::max(t0, 0.0);
+  t1 = std::min(t1, t_max);
+  return t0 <= t1 ? t0 : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace

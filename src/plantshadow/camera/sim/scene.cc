@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 
+#include "plantshadow/geometry/line_box.h"
 #include "plantshadow/vision/tag_family.h"
 #include "plantshadow/vision/tag_geometry.h"
 #include "plantshadow/vision/tag_image.h"
@@ -37,20 +38,10 @@ double IntersectBox(const SceneBox& box, const Eigen::Vector3d& origin, const Ei
   const Eigen::Matrix3d r_t = box.plant_from_box.RotationMatrix().transpose();
   const Eigen::Vector3d o = r_t * (origin - box.plant_from_box.translation);
   const Eigen::Vector3d d = r_t * direction;
-  double t0 = -std::numeric_limits<double>::infinity();
-  double t1 = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < 3; ++i) {
-    if (std::abs(d[i]) < 1e-15) {
-      if (std::abs(o[i]) > box.half_size[i]) return std::numeric_limits<double>::infinity();
-      continue;
-    }
-    double a = (-box.half_size[i] - o[i]) / d[i];
-    double b = (box.half_size[i] - o[i]) / d[i];
-    if (a > b) std::swap(a, b);
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, b);
-  }
-  if (t0 > t1) return std::numeric_limits<double>::infinity();
+  double t0 = 0.0;
+  double t1 = 0.0;
+  if (!LineBoxInterval(o, d, -box.half_size, box.half_size, &t0, &t1))
+    return std::numeric_limits<double>::infinity();
   if (t0 >= t_min) return t0;
   if (t1 >= t_min) return t1;
   return std::numeric_limits<double>::infinity();
