@@ -60,7 +60,7 @@ TEST(CalibrateZoom, RecoversTheVirtualCamerasFocalLengths) {
               << 100 * (step.focal_px / truth - 1) << " %), " << step.tags << " tags\n";
     EXPECT_GE(step.tags, 2) << "zoom " << step.zoom;
   }
-  // Between the rows the table interpolates log-linearly, as the sim's lens model does.
+  // Between the rows the table interpolates linearly, as the sim's lens model is.
   const double truth = SimIntrinsicsAtZoom(plant.simulation->imaging, 3333).fx;
   EXPECT_NEAR(result->model.IntrinsicsAt(3333).fx, truth, 0.01 * truth);
   EXPECT_TRUE(result->model.is_table());

@@ -63,10 +63,9 @@ Intrinsics ZoomModel::IntrinsicsAt(double zoom) const {
   const ZoomRow& b = rows_[i];
   const double t = (z - a.zoom) / (b.zoom - a.zoom);
   auto lin = [t](double u, double v) { return u + t * (v - u); };
-  auto log = [t](double u, double v) { return u * std::pow(v / u, t); };
   Intrinsics k = a.intrinsics;
-  k.fx = log(a.intrinsics.fx, b.intrinsics.fx);
-  k.fy = log(a.intrinsics.fy, b.intrinsics.fy);
+  k.fx = lin(a.intrinsics.fx, b.intrinsics.fx);
+  k.fy = lin(a.intrinsics.fy, b.intrinsics.fy);
   k.cx = lin(a.intrinsics.cx, b.intrinsics.cx);
   k.cy = lin(a.intrinsics.cy, b.intrinsics.cy);
   k.k1 = lin(a.intrinsics.k1, b.intrinsics.k1);
@@ -81,7 +80,7 @@ double ZoomModel::ZoomForFocalLength(double fx) const {
   while (rows_[i].intrinsics.fx < fx) ++i;
   const ZoomRow& a = rows_[i - 1];
   const ZoomRow& b = rows_[i];
-  const double t = std::log(fx / a.intrinsics.fx) / std::log(b.intrinsics.fx / a.intrinsics.fx);
+  const double t = (fx - a.intrinsics.fx) / (b.intrinsics.fx - a.intrinsics.fx);
   return a.zoom + t * (b.zoom - a.zoom);
 }
 

@@ -2,14 +2,22 @@
 //
 // Two forms:
 //  - field of view (FromFieldOfView): the lens' horizontal field of view at the
-//    wide and tele ends, focal length log-linear in the zoom step between them,
-//      f(z) = f_wide (f_tele / f_wide)^((z - z_min) / (z_max - z_min)),  f = (W/2) / tan(hfov/2),
+//    wide and tele ends, focal length (magnification) linear in the zoom step between them,
+//      f(z) = f_wide + (f_tele - f_wide) (z - z_min) / (z_max - z_min),  f = (W/2) / tan(hfov/2),
 //    principal point at the image centre (cx = (W-1)/2, integer pixel centres),
-//    no distortion. The log-linear curve is an assumption; a calibration replaces it.
-//    Defaults: Axis M5525-E, 1920x1080, 10x optical, 59.2 deg to 6.0 deg (plant.h ImagingModel).
+//    no distortion. Defaults: Axis M5525-E, 1920x1080, 10x optical, 59.2 deg to 6.0 deg
+//    (plant.h ImagingModel).
+//    Why linear: Axis documents no curve, but a published step table of the AXIS Q6075-E
+//    (40x optical) has 2x..12x at steps 257, 513, ..., 2820, i.e. step = 1 + 256.4 (M - 1),
+//    which is 9999 at 40x: steps linear in magnification (github ojasvi264/
+//    Camera-Control-PTZ-Limit, app/Helpers/ZoomValueHelper.php). On the 10x M5525-E that
+//    makes the paper's rough-scan zoom of 2222 steps 3x of the nominal 10x (1 + 9998 * 2/9 =
+//    2222.8; 3.19x of the 10.84x that the datasheet's fields of view give), a round figure
+//    that a log-linear curve (1.7x there) would not give. A calibration (calibrate zoom)
+//    replaces the assumption for a real camera.
 //  - calibration table (FromTable): rows (zoom, fx, fy, cx, cy, k1, k2) at
-//    increasing zoom with increasing focal length; between rows fx and fy are
-//    interpolated in log space, the rest linearly; outside the table the end rows hold.
+//    increasing zoom with increasing focal length; between rows every value is
+//    interpolated linearly; outside the table the end rows hold.
 // ZoomForFocalLength is the inverse for fx, clamped to [min zoom, max zoom].
 #pragma once
 

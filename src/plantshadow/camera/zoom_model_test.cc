@@ -9,13 +9,15 @@
 namespace plantshadow {
 namespace {
 
-TEST(ZoomModel, FieldOfViewEndsAndLogLinearMiddle) {
+TEST(ZoomModel, FieldOfViewEndsAndMagnificationLinearInTheStep) {
   const ZoomModel m = ZoomModel::AxisM5525E();
   const Intrinsics wide = m.IntrinsicsAt(1);
   const Intrinsics tele = m.IntrinsicsAt(9999);
   EXPECT_NEAR(2 * std::atan(960.0 / wide.fx), DegToRad(59.2), 1e-12);
   EXPECT_NEAR(2 * std::atan(960.0 / tele.fx), DegToRad(6.0), 1e-12);
-  EXPECT_NEAR(m.IntrinsicsAt(5000).fx, std::sqrt(wide.fx * tele.fx), 1e-6 * tele.fx);
+  EXPECT_NEAR(m.IntrinsicsAt(5000).fx, 0.5 * (wide.fx + tele.fx), 1e-6 * tele.fx);
+  // Magnification linear in the step: 3x a third of the way from 1x to the tele end's 10.84x.
+  EXPECT_NEAR(m.IntrinsicsAt(1 + 9998.0 * 2 / (tele.fx / wide.fx - 1)).fx, 3 * wide.fx, 1e-9 * wide.fx);
   EXPECT_DOUBLE_EQ(wide.cx, 959.5);
   EXPECT_DOUBLE_EQ(wide.cy, 539.5);
   EXPECT_EQ(m.IntrinsicsAt(-5).fx, wide.fx);  // clamped
@@ -34,9 +36,9 @@ TEST(ZoomModel, TableInterpolatesAndValidates) {
   };
   auto m = ZoomModel::FromTable({row(1, 1000, 950), row(5000, 4000, 960), row(9999, 16000, 970)});
   ASSERT_TRUE(m.ok()) << m.error().ToString();
-  EXPECT_NEAR(m->IntrinsicsAt(2500.5).fx, 2000.0, 1e-9);
+  EXPECT_NEAR(m->IntrinsicsAt(2500.5).fx, 2500.0, 1e-9);
   EXPECT_NEAR(m->IntrinsicsAt(2500.5).cx, 955.0, 1e-9);
-  EXPECT_NEAR(m->ZoomForFocalLength(8000.0), 7499.5, 1e-9);
+  EXPECT_NEAR(m->ZoomForFocalLength(10000.0), 7499.5, 1e-9);
   EXPECT_FALSE(ZoomModel::FromTable({row(1, 1000, 950)}).ok());
   auto bad = ZoomModel::FromTable({row(1, 1000, 950), row(2, 900, 950)});
   ASSERT_FALSE(bad.ok());

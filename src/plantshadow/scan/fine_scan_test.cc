@@ -49,9 +49,11 @@ TEST_P(PaperFineScanTest, CentresTagStartingOnEitherSideOfTheImageCentre) {
   EXPECT_LE(std::abs(obs.centre.x() - obs.intrinsics.cx), half_step_px);
   EXPECT_LE(std::abs(obs.centre.y() - obs.intrinsics.cy), half_step_px);
   // ...and the reading there is the tag's true direction within half a step
-  // (plus the half pixel of the detector and the image's roll off the nadir).
+  // (plus the half pixel of the detector and the image's roll off the nadir). A
+  // pan step moves the image centre's direction by step * cos(tilt) (nothing at
+  // the nadir, tilt -90 deg), so the pan error is weighed by that.
   const double tolerance = DegToRad(0.5 * options.step_deg + 0.002);
-  EXPECT_LE(std::abs(WrapAngle(obs.reported.pan - truth.pan)) * std::sin(-truth.tilt), tolerance);
+  EXPECT_LE(std::abs(WrapAngle(obs.reported.pan - truth.pan)) * std::cos(truth.tilt), tolerance);
   EXPECT_LE(std::abs(obs.reported.tilt - truth.tilt), tolerance);
   EXPECT_TRUE(result->missing_tags.count(0) == 0);
 }

@@ -37,7 +37,7 @@ TEST(PaperRows, FromTheHorizonDownByTheApertureAngles) {
 }
 
 // The paper's rough scan at zoom 2222 on paper-line: the wall landmarks 15-20 m
-// away (quads of 10-12 px at that zoom) are found, and each one's aim puts it
+// away (quads of about 20 px at that zoom) are found, and each one's aim puts it
 // within the paper fine scan's approach offset (0.1 deg) of the image centre at
 // the fine zoom, so that scan can take it from there.
 TEST(PaperRoughScan, FindsTheFarWallLandmarksOfPaperLine) {
@@ -62,7 +62,7 @@ TEST(PaperRoughScan, FindsTheFarWallLandmarksOfPaperLine) {
     double edge_px = 0.0;
     for (int c = 0; c < 4; ++c)
       edge_px += (hit.sighting.corners[(c + 1) % 4] - hit.sighting.corners[c]).norm() / 4;
-    EXPECT_LT(edge_px, 14.0) << "not a far tag: " << id;
+    EXPECT_LT(edge_px, 26.0) << "not a far tag: " << id;
     // Look at the aim with the fine scan's zoom, entering from below like it.
     const double zoom = defaults.paper.zoom;
     const double below = DegToRad(0.2);

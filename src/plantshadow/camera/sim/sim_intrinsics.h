@@ -1,6 +1,6 @@
 // Pinhole intrinsics of the virtual camera at a zoom step.
 //
-//   f(z) = f_wide * (f_tele / f_wide)^((z - 1) / 9998),  f = (W / 2) / tan(hfov / 2)
+//   f(z) = f_wide + (f_tele - f_wide) (z - 1) / 9998,  f = (W / 2) / tan(hfov / 2)
 //   cx = (W - 1) / 2, cy = (H - 1) / 2 (pixel centres at integer coordinates), fy = fx,
 //   no distortion (k1 = k2 = 0).
 //
@@ -8,7 +8,8 @@
 // optical zoom, horizontal field of view 59.2 deg (wide) to 6.0 deg (tele), as
 // in Axis' datasheet for the M5525-E and the paper's section 4 (Hermann et al.
 // 2023). Computed by camera/zoom_model.h (ZoomModel::FromFieldOfView): the focal
-// length log-linear in the zoom step, an assumption until a lens calibration exists.
+// length linear in the zoom step, as Axis' steps are (the evidence is in zoom_model.h);
+// 2222 steps, the paper's rough-scan zoom, is 3.19x: 20.2 deg x 11.5 deg.
 // Preconditions: 1 <= zoom <= 9999, 0 < hfov_tele <= hfov_wide < 180 deg.
 #pragma once
 

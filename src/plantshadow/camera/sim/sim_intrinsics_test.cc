@@ -9,14 +9,16 @@
 namespace plantshadow {
 namespace {
 
-TEST(SimIntrinsicsTest, FieldOfViewAtTheEndsAndLogLinearBetween) {
+TEST(SimIntrinsicsTest, FieldOfViewAtTheEndsAndLinearBetween) {
   const ImagingModel imaging;
   EXPECT_NEAR(RadToDeg(SimHorizontalFovAtZoom(imaging, 1.0)), 59.2, 1e-9);
   EXPECT_NEAR(RadToDeg(SimHorizontalFovAtZoom(imaging, 9999.0)), 6.0, 1e-9);
   const Intrinsics wide = SimIntrinsicsAtZoom(imaging, 1.0);
   const Intrinsics mid = SimIntrinsicsAtZoom(imaging, 5000.0);
   const Intrinsics tele = SimIntrinsicsAtZoom(imaging, 9999.0);
-  EXPECT_NEAR(mid.fx, std::sqrt(wide.fx * tele.fx), 1e-6 * mid.fx);
+  EXPECT_NEAR(mid.fx, wide.fx + (tele.fx - wide.fx) * 4999.0 / 9998.0, 1e-6 * mid.fx);
+  // The paper's rough-scan zoom, 2222 steps: 3.19x, 20.2 deg wide.
+  EXPECT_NEAR(RadToDeg(SimHorizontalFovAtZoom(imaging, 2222.0)), 20.22, 0.01);
   EXPECT_NEAR(wide.fx, 960.0 / std::tan(DegToRad(29.6)), 1e-9);
   EXPECT_EQ(wide.cx, 959.5);
   EXPECT_EQ(wide.cy, 539.5);
