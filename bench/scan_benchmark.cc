@@ -12,7 +12,9 @@
 // Floors checked (exit 1 when missed): fast+adjusted median max XY <= 15 mm and
 // max |yaw| <= 0.5 deg; paper timing within ±25 % of the paper's (rough 180 s,
 // fine 8.14 s per marker); large-hall fast total <= 180 s and paper >= 1800 s.
-// Every capture must find every tag, else the run fails before any figure.
+// Every capture must find every tag the camera can see at the true layout (a
+// column or another facility between the true camera and a tag hides it from
+// any method), else the run fails.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -21,11 +23,13 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <set>
 
 #include "plantshadow/camera/camera_profile.h"
 #include "plantshadow/capture/capture.h"
 #include "plantshadow/core/log.h"
 #include "plantshadow/core/units.h"
+#include "plantshadow/plant/line_of_sight.h"
 #include "plantshadow/plant/scenarios.h"
 #include "plantshadow/survey/report.h"
 
@@ -41,9 +45,35 @@ struct Run {
   double total_s = 0;
   double per_marker_s = 0;
   double wall_s = 0;
-  int missing = 0;
+  int missing = 0;  // not found, though in sight at the true layout
   std::string missing_ids;
+  int hidden = 0;  // not found and hidden at the true layout
 };
+
+// The tags that something stands in front of, seen from the true camera at the
+// true layout (the simulation's poses, landmarks where they really are).
+std::set<int> HiddenAtTruth(const Plant& truth) {
+  Plant at_truth = truth;
+  const SimulationSpec& sim = *truth.simulation;
+  at_truth.camera.approximate_position = sim.plant_from_camera.translation;
+  for (Facility& f : at_truth.facilities) {
+    auto pose = sim.plant_from_facility.find(f.id);
+    if (pose != sim.plant_from_facility.end()) f.expected_plant_from_facility = pose->second;
+  }
+  std::set<int> hidden;
+  const Eigen::Vector3d eye = sim.plant_from_camera.translation;
+  for (const Landmark& l : at_truth.landmarks) {
+    auto moved = sim.landmark_true_position.find(l.id);
+    const Eigen::Vector3d at = moved != sim.landmark_true_position.end() ? moved->second : l.position;
+    if (BlockerOfSight(at_truth, eye, at)) hidden.insert(l.tag_id);
+  }
+  for (const Facility& f : at_truth.facilities) {
+    if (!f.expected_plant_from_facility) continue;
+    if (BlockerOfSight(at_truth, eye, *f.expected_plant_from_facility * f.facility_from_marker.position, &f))
+      hidden.insert(f.tag_id);
+  }
+  return hidden;
+}
 
 // The truth the virtual camera renders: survey and mounting errors drawn per seed.
 Plant PerturbedTruth(const Plant& nominal, unsigned seed) {
@@ -61,12 +91,18 @@ Plant PerturbedTruth(const Plant& nominal, unsigned seed) {
   return truth;
 }
 
-// The paper strategy's per-frame analysis times (assumptions, docs/scan.md):
-// values >= 0 replace the fine scan's (`analysis.x()`) and the rough scan's
-// (`analysis.y()`) to show how the timing depends on them; the scan is then run
-// as RunCapture runs it, with only those options changed.
+// Overrides of the paper strategy's assumptions (docs/scan.md), to show how its
+// timing depends on them; the scan is then run as RunCapture runs it, with only
+// these options changed.
+struct PaperOverrides {
+  double fine_analysis_s = -1.0;   // >= 0: the fine scan's per-frame analysis time
+  double rough_analysis_s = -1.0;  // >= 0: the rough scan's
+  bool pan_then_tilt = false;      // PaperFineScanOptions::step_axes_together = false
+  bool Any() const { return fine_analysis_s >= 0.0 || rough_analysis_s >= 0.0 || pan_then_tilt; }
+};
+
 Result<Run> Capture(const Plant& nominal, const Plant& truth, AprilTagDetector& detector,
-                    ScanStrategy strategy, SolveMethod method, const Eigen::Vector2d& analysis) {
+                    ScanStrategy strategy, SolveMethod method, const PaperOverrides& paper) {
   const auto wall = std::chrono::steady_clock::now();
   auto camera = OpenCamera(truth, "", truth.simulation->seed);
   if (!camera.ok()) return camera.error();
@@ -74,14 +110,15 @@ Result<Run> Capture(const Plant& nominal, const Plant& truth, AprilTagDetector& 
   options.strategy = strategy;
   options.method = method;
   Result<CaptureResult> capture = MakeError(ErrorCode::kInternal, "no capture");
-  if (strategy == ScanStrategy::kPaper && (analysis.x() >= 0.0 || analysis.y() >= 0.0)) {
+  if (strategy == ScanStrategy::kPaper && paper.Any()) {
     const CameraProfile profile = DefaultCameraProfile();
     ScanContext ctx{**camera, detector, profile.zoom, profile.ApproachCorrection(), nominal, {}};
     ScanOptions scan = DefaultScanOptions(strategy);
     scan.angular_sigma = profile.ReadingSigma();
     scan.seed = truth.simulation->seed;
-    if (analysis.x() >= 0.0) scan.paper.analysis_time_s = analysis.x();
-    if (analysis.y() >= 0.0) scan.rough.analysis_time_s = analysis.y();
+    if (paper.fine_analysis_s >= 0.0) scan.paper.analysis_time_s = paper.fine_analysis_s;
+    if (paper.rough_analysis_s >= 0.0) scan.rough.analysis_time_s = paper.rough_analysis_s;
+    if (paper.pan_then_tilt) scan.paper.step_axes_together = false;
     auto observations = RunScan(ctx, scan);
     if (!observations.ok()) return observations.error();
     capture = SolveRecorded(nominal, *observations, method);
@@ -101,8 +138,15 @@ Result<Run> Capture(const Plant& nominal, const Plant& truth, AprilTagDetector& 
   r.total_s = o.TotalSeconds();
   const size_t markers = nominal.landmarks.size() + nominal.facilities.size();
   r.per_marker_s = o.fine_scan_seconds / static_cast<double>(markers);
-  r.missing = static_cast<int>(o.missing_tags.size());
-  for (int id : o.missing_tags) r.missing_ids += (r.missing_ids.empty() ? "" : " ") + std::to_string(id);
+  const std::set<int> hidden = HiddenAtTruth(truth);
+  for (int id : o.missing_tags) {
+    if (hidden.count(id)) {
+      ++r.hidden;
+      continue;
+    }
+    ++r.missing;
+    r.missing_ids += (r.missing_ids.empty() ? "" : " ") + std::to_string(id);
+  }
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
   return r;
 }
@@ -148,16 +192,17 @@ int Main(int argc, char** argv) {
   int paper_seeds = 5;
   bool large_paper = true;
   bool large = true;
-  double paper_analysis_s = -1.0;
-  double paper_rough_analysis_s = -1.0;
+  PaperOverrides paper_overrides;
   int first_seed = 1;
   bool verbose = false;
   app.add_option("--json", json_path, "Write the figures as JSON");
-  app.add_option("--paper-analysis-s", paper_analysis_s,
+  app.add_option("--paper-analysis-s", paper_overrides.fine_analysis_s,
                  "Per-frame image analysis time of the paper strategy's fine scan, s (default: its stated "
                  "assumption, docs/scan.md); to see how the paper timing depends on it");
-  app.add_option("--paper-rough-analysis-s", paper_rough_analysis_s,
+  app.add_option("--paper-rough-analysis-s", paper_overrides.rough_analysis_s,
                  "The same for the paper strategy's rough scan");
+  app.add_flag("--paper-pan-then-tilt", paper_overrides.pan_then_tilt,
+               "Paper fine scan: step pan until centred, then tilt (default: both axes in each step)");
   app.add_option("--seeds", seeds, "paper-line seeds for fast + adjusted");
   app.add_option("--paper-seeds", paper_seeds, "paper-line seeds for paper + paper");
   app.add_flag("!--no-large-paper", large_paper, "Skip the paper strategy on large-hall");
@@ -179,17 +224,20 @@ int Main(int argc, char** argv) {
                        std::vector<Run>* runs) {
     for (int seed = first_seed; seed < first_seed + n; ++seed) {
       auto r = Capture(nominal, PerturbedTruth(nominal, static_cast<unsigned>(seed)), *detector, s, m,
-                       Eigen::Vector2d(paper_analysis_s, paper_rough_analysis_s));
+                       paper_overrides);
       if (!r.ok()) {
         std::cerr << name << " seed " << seed << ": " << r.error().ToString() << "\n";
         ok = false;
         return;
       }
       if (r->missing > 0) {
-        std::cerr << name << " seed " << seed << ": " << r->missing << " tags not found (" << r->missing_ids
-                  << ")\n";
+        std::cerr << name << " seed " << seed << ": " << r->missing << " tags in sight not found ("
+                  << r->missing_ids << ")\n";
         ok = false;
       }
+      if (r->hidden > 0)
+        std::printf("  %s seed %d: %d tags hidden at the true layout, not found (as they cannot be)\n",
+                    name.c_str(), seed, r->hidden);
       if (s == ScanStrategy::kPaper)
         std::printf(
             "  %s seed %d: rough %.1f s, fine %.2f s/marker, total %.1f s, max XY %.1f mm, max |yaw| %.2f "

@@ -298,15 +298,19 @@ Result<FineScanResult> PaperFineScan(ScanContext& ctx, const std::map<int, Rough
         PS_RETURN_IF_ERROR(move(options.slew_speed));
         continue;
       }
-      if (dx > 0.5) {
-        set.pan += step;
-        pan_stepped = true;
-      } else if (dy > 0.5) {
-        set.tilt += step;
-        tilt_stepped = true;
-      } else {
+      const bool step_pan = dx > 0.5;
+      const bool step_tilt = dy > 0.5 && (options.step_axes_together || !step_pan);
+      if (!step_pan && !step_tilt) {
         centred = true;
         break;
+      }
+      if (step_pan) {
+        set.pan += step;
+        pan_stepped = true;
+      }
+      if (step_tilt) {
+        set.tilt += step;
+        tilt_stepped = true;
       }
       ++steps;
       PS_RETURN_IF_ERROR(move(options.speed));

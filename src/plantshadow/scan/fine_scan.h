@@ -19,8 +19,9 @@
 // `paper` (PaperFineScan; Hermann et al. 2023, section 4.3): per tag, set the
 //   fine zoom, move to `approach_offset_deg` lower left of the tag's rough
 //   direction, then step pan (while the tag is right of the image centre by
-//   more than half a step), then tilt (while above), by `step_deg` at `speed`;
-//   each step is a command, a settle and a frame. A tag seen left of / below the
+//   more than half a step) and tilt (while above) by `step_deg` at `speed`, both
+//   in one move or pan first (`step_axes_together`); each step is a command, a
+//   settle and a frame. A tag seen left of / below the
 //   centre before that axis has stepped (the rough direction was off by more
 //   than the offset) is approached again from the lower left of where it is
 //   seen (at most `max_approaches` in all); past the centre after stepping, it
@@ -63,6 +64,11 @@ struct PaperFineScanOptions {
   double speed = 0.01;
   double slew_speed = 1.0;
   int max_steps = 200;  // per axis
+  // One step of each axis not yet centred per frame (true, the default: "the pan
+  // and tilt settings are incremented until the image centre is in the marker
+  // centre", section 4.3), or pan first, then tilt (false). The paper does not say
+  // more; docs/scan.md gives the timing of both.
+  bool step_axes_together = true;
   // Approaches from the lower left per tag: the first, and one more each time the
   // tag is seen left of or below the image centre (PaperFineScan).
   int max_approaches = 4;

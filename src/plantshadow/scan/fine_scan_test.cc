@@ -15,10 +15,12 @@ namespace {
 // The paper fine scan on the virtual camera of sim_test::TestPlant (no pointing
 // errors, no backlash, no scatter: a set angle is the true angle, so "centred
 // within half a step" is decidable exactly), for landmark tag 0 on the floor
-// 3 m beside the camera, starting from a rough aim off by (pan, tilt) degrees.
+// 3 m beside the camera, starting from a rough aim off by (pan, tilt) degrees,
+// stepping both axes per frame or pan first, then tilt.
 struct PaperFineCase {
   double pan_error_deg;
   double tilt_error_deg;
+  bool steps_together;
 };
 
 class PaperFineScanTest : public ::testing::TestWithParam<PaperFineCase> {};
@@ -38,6 +40,7 @@ TEST_P(PaperFineScanTest, CentresTagStartingOnEitherSideOfTheImageCentre) {
   hit.aim = {truth.pan + DegToRad(GetParam().pan_error_deg),
              truth.tilt + DegToRad(GetParam().tilt_error_deg)};
   PaperFineScanOptions options;  // zoom 6000, approach 0.1 deg lower left, 0.01 deg steps at 1 %
+  options.step_axes_together = GetParam().steps_together;
   auto result = PaperFineScan(ctx, {{0, hit}}, options);
   ASSERT_TRUE(result.ok()) << result.error().ToString();
   ASSERT_EQ(result->observations.size(), 1u);
@@ -61,8 +64,9 @@ TEST_P(PaperFineScanTest, CentresTagStartingOnEitherSideOfTheImageCentre) {
 // Rough aims beyond the tag (the approach ends right of / above it, the tag is
 // seen left of / below the centre) and short of it, in both axes and mixed.
 INSTANTIATE_TEST_SUITE_P(RoughAimErrors, PaperFineScanTest,
-                         ::testing::Values(PaperFineCase{0.15, 0.15}, PaperFineCase{-0.15, -0.15},
-                                           PaperFineCase{0.15, -0.12}, PaperFineCase{-0.08, 0.25}));
+                         ::testing::Values(PaperFineCase{0.15, 0.15, true}, PaperFineCase{-0.15, -0.15, true},
+                                           PaperFineCase{0.15, -0.12, true}, PaperFineCase{-0.08, 0.25, true},
+                                           PaperFineCase{0.15, -0.12, false}, PaperFineCase{-0.08, 0.25, false}));
 
 }  // namespace
 }  // namespace plantshadow
