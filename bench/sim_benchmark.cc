@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
   CLI::App app{"sim_benchmark: render and detect speed of the virtual camera on paper-line"};
   std::string json_path;
   int frames = 20;
-  double zoom = 800.0;
+  double zoom = 300.0;  // f 2189 px: F4 and the two tags beside it
   bool no_floors = false;
   bool no_scans = false;
   app.add_option("--json", json_path, "write the figures as JSON to FILE");
