@@ -135,7 +135,7 @@ std::string StationsToLifJson(const std::vector<StationPose>& stations, const Pl
 
 std::string FacilitiesToCsv(const Shadow& shadow) {
   std::ostringstream out;
-  out << "id,name,kind,tag_id,found,x_m,y_m,z_m,yaw_deg,sigma_x_mm,sigma_y_mm,sigma_yaw_deg,observations\r\n";
+  out << "id,name,kind,tag_id,found,x_m,y_m,z_m,yaw_deg,sigma_x_mm,sigma_y_mm,sigma_xy_mm,sigma_yaw_deg,observations\r\n";
   for (const FacilityResult& f : shadow.facilities) {
     out << CsvField(f.id) << ',' << CsvField(f.name) << ',' << CsvField(f.kind) << ',' << f.tag_id << ','
         << (f.found ? "true" : "false");
@@ -143,9 +143,9 @@ std::string FacilitiesToCsv(const Shadow& shadow) {
       const auto& p = f.plant_from_facility;
       out << ',' << Shortest(p.position.x()) << ',' << Shortest(p.position.y()) << ',' << Shortest(p.position.z()) << ','
           << Shortest(RadToDeg(p.yaw)) << ',' << Shortest(1e3 * f.SigmaX()) << ',' << Shortest(1e3 * f.SigmaY()) << ','
-          << Shortest(RadToDeg(f.SigmaYaw()));
+          << Shortest(1e3 * f.SigmaXy()) << ',' << Shortest(RadToDeg(f.SigmaYaw()));
     } else {
-      out << ",,,,,,,";
+      out << ",,,,,,,,";
     }
     out << ',' << f.observations << "\r\n";
   }

@@ -52,7 +52,8 @@ std::string StationsToLifJson(const std::vector<StationPose>& stations, const Pl
                               const StationsOptions& options);
 
 // facilities.csv: one row per facility of the shadow (found or not), RFC 4180.
-//   id,name,kind,tag_id,found,x_m,y_m,z_m,yaw_deg,sigma_x_mm,sigma_y_mm,sigma_yaw_deg,observations
+//   id,name,kind,tag_id,found,x_m,y_m,z_m,yaw_deg,sigma_x_mm,sigma_y_mm,sigma_xy_mm,sigma_yaw_deg,observations
+// sigma_xy_mm = sqrt(sigma_x^2 + sigma_y^2), the radial position uncertainty.
 std::string FacilitiesToCsv(const Shadow& shadow);
 
 }  // namespace plantshadow

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
@@ -75,8 +76,11 @@ TEST(FacilitiesCsvTest, OneRowPerFacilityQuotedWhereNeeded) {
   const std::string row1 = "B1,\"Press, \"\"big\"\"\",machine,1,true,5,4,0,";
   ASSERT_EQ(lines[1].rfind(row1, 0), 0u) << lines[1];
   EXPECT_NEAR(std::stod(lines[1].substr(row1.size())), 30.0, 1e-12);  // yaw_deg
-  EXPECT_NE(lines[1].find(",2,3,"), std::string::npos) << lines[1];  // sigma_x 2 mm, sigma_y 3 mm
-  EXPECT_EQ(lines[3].rfind("F3,Box F3,,3,false,,,,,,,,0", 0), 0u) << lines[3];
+  // sigma_x 2 mm, sigma_y 3 mm, sigma_xy sqrt(13) mm
+  const size_t sigmas = lines[1].find(",2,3,");
+  ASSERT_NE(sigmas, std::string::npos) << lines[1];
+  EXPECT_NEAR(std::stod(lines[1].substr(sigmas + 5)), std::sqrt(13.0), 1e-12) << lines[1];
+  EXPECT_EQ(lines[3].rfind("F3,Box F3,,3,false,,,,,,,,,0", 0), 0u) << lines[3];
 }
 
 }  // namespace

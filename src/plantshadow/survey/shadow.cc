@@ -65,7 +65,11 @@ std::string ShadowToJson(const Shadow& s) {
             {"observations", f.observations},
             {"pose", PoseToJson(f.plant_from_facility)},
             {"marker_pose", PoseToJson(f.plant_from_marker)},
-            {"sigma", {{"x_mm", f.SigmaX() * 1e3}, {"y_mm", f.SigmaY() * 1e3}, {"yaw_deg", RadToDeg(f.SigmaYaw())}}},
+            {"sigma",
+             {{"x_mm", f.SigmaX() * 1e3},
+              {"y_mm", f.SigmaY() * 1e3},
+              {"xy_mm", f.SigmaXy() * 1e3},
+              {"yaw_deg", RadToDeg(f.SigmaYaw())}}},
             {"covariance_x_y_yaw", MatrixToJson(f.covariance)}};
     facilities.push_back(jf);
   }
