@@ -1,0 +1,88 @@
+#include "plantshadow/scan/guided_search.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "plantshadow/camera/camera_profile.h"
+#include "plantshadow/camera/sim/sim_ptz_camera.h"
+#include "plantshadow/core/units.h"
+#include "plantshadow/plant/scenarios.h"
+
+namespace plantshadow {
+namespace {
+
+// On paper-line's virtual camera (the paper's error model: Eq. 23 tilt error,
+// backlash, scatter), the guided search finds all five landmarks, and the marks'
+// predicted aims put every facility's mark near the image centre at a zoom the
+// fine scan would use, from a camera pose solved from those rough sightings.
+TEST(GuidedSearch, FindsTheLandmarksAndPredictsEveryMark) {
+  auto plant = LoadScenario("paper-line");
+  ASSERT_TRUE(plant.ok()) << plant.error().ToString();
+  auto camera = SimPtzCamera::Create(*plant);
+  ASSERT_TRUE(camera.ok()) << camera.error().ToString();
+  auto detector = AprilTagDetector::Create({});
+  ASSERT_TRUE(detector.ok()) << detector.error().ToString();
+  const CameraProfile profile = DefaultCameraProfile();
+  ScanContext ctx{**camera, *detector, profile.zoom, profile.ApproachCorrection(), *plant, {}};
+  const GuidedSearchOptions options;
+
+  auto search = GuidedSearch(ctx, options);
+  ASSERT_TRUE(search.ok()) << search.error().ToString();
+  for (const Landmark& l : plant->landmarks) EXPECT_TRUE(search->hits.count(l.tag_id)) << l.id << " not found";
+  EXPECT_TRUE(search->unknown_tags.empty());
+  EXPECT_GT(search->seconds, 0.0);
+
+  auto prediction = PredictMarks(ctx, search->hits, options);
+  ASSERT_TRUE(prediction.has_value());
+  EXPECT_TRUE(prediction->hidden.empty());  // paper-line hides nothing from the camera
+  const Eigen::Vector3d true_camera = plant->simulation->plant_from_camera.translation;
+  EXPECT_LT((prediction->plant_from_camera.translation - true_camera).norm(), 0.05);
+
+  // Each predicted aim at zoom 4000 (8.3x, 12.5 x 7.1 deg): the mark within
+  // 0.3 deg of the centre (the true marks stand within 5 mm of their expected
+  // poses; a pose or sign error would put them degrees off, or out of view).
+  const double zoom = 4000.0;
+  const Intrinsics k = profile.zoom.IntrinsicsAt(zoom);
+  for (const Facility& f : plant->facilities) {
+    ASSERT_TRUE(prediction->hits.count(f.tag_id)) << f.id << " not predicted";
+    const RoughHit& hit = prediction->hits.at(f.tag_id);
+    EXPECT_TRUE(hit.predicted);
+    ASSERT_TRUE((*camera)->MoveAbsolute({hit.aim.pan, hit.aim.tilt, zoom}, 1.0).ok());
+    ASSERT_TRUE((*camera)->WaitUntilIdle(60.0).ok());
+    auto frame = (*camera)->GrabFrame();
+    ASSERT_TRUE(frame.ok()) << frame.error().ToString();
+    auto detections = detector->Detect(frame->image);
+    ASSERT_TRUE(detections.ok()) << detections.error().ToString();
+    bool seen = false;
+    for (const TagDetection& det : *detections) {
+      if (det.id != f.tag_id) continue;
+      seen = true;
+      const double off_deg = RadToDeg(std::atan((det.centre - Eigen::Vector2d(k.cx, k.cy)).norm() / k.fx));
+      EXPECT_LT(off_deg, 0.3) << f.id << ": the mark is " << off_deg << " deg off the centre at its predicted aim";
+    }
+    EXPECT_TRUE(seen) << f.id << ": its mark is not in view at its predicted aim";
+  }
+}
+
+// Fewer sightings than min_landmarks: no pose, no predictions.
+TEST(PredictMarks, NeedsThreeLandmarkSightings) {
+  auto plant = LoadScenario("paper-line");
+  ASSERT_TRUE(plant.ok()) << plant.error().ToString();
+  auto camera = SimPtzCamera::Create(*plant);
+  ASSERT_TRUE(camera.ok()) << camera.error().ToString();
+  auto detector = AprilTagDetector::Create({});
+  ASSERT_TRUE(detector.ok()) << detector.error().ToString();
+  const CameraProfile profile = DefaultCameraProfile();
+  ScanContext ctx{**camera, *detector, profile.zoom, profile.ApproachCorrection(), *plant, {}};
+  auto search = GuidedSearch(ctx, GuidedSearchOptions{});
+  ASSERT_TRUE(search.ok()) << search.error().ToString();
+  std::map<int, RoughHit> two;
+  for (const auto& [id, hit] : search->hits)
+    if (two.size() < 2) two.emplace(id, hit);
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_FALSE(PredictMarks(ctx, two, GuidedSearchOptions{}).has_value());
+}
+
+}  // namespace
+}  // namespace plantshadow
