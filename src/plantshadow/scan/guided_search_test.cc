@@ -4,10 +4,8 @@
 
 #include <cmath>
 
-#include "plantshadow/camera/camera_profile.h"
-#include "plantshadow/camera/sim/sim_ptz_camera.h"
 #include "plantshadow/core/units.h"
-#include "plantshadow/plant/scenarios.h"
+#include "plantshadow/scan/scan_test_util.h"
 
 namespace plantshadow {
 namespace {
@@ -17,42 +15,39 @@ namespace {
 // predicted aims put every facility's mark near the image centre at a zoom the
 // fine scan would use, from a camera pose solved from those rough sightings.
 TEST(GuidedSearch, FindsTheLandmarksAndPredictsEveryMark) {
-  auto plant = LoadScenario("paper-line");
-  ASSERT_TRUE(plant.ok()) << plant.error().ToString();
-  auto camera = SimPtzCamera::Create(*plant);
-  ASSERT_TRUE(camera.ok()) << camera.error().ToString();
-  auto detector = AprilTagDetector::Create({});
-  ASSERT_TRUE(detector.ok()) << detector.error().ToString();
-  const CameraProfile profile = DefaultCameraProfile();
-  ScanContext ctx{**camera, *detector, profile.zoom, profile.ApproachCorrection(), *plant, {}};
+  auto bench = scan_test::SimScanBench::FromScenario("paper-line");
+  ASSERT_TRUE(bench.ok()) << bench.error().ToString();
+  ScanContext& ctx = (*bench)->ctx();
+  const Plant& plant = (*bench)->plant();
+  SimPtzCamera& camera = (*bench)->camera();
   const GuidedSearchOptions options;
 
   auto search = GuidedSearch(ctx, options);
   ASSERT_TRUE(search.ok()) << search.error().ToString();
-  for (const Landmark& l : plant->landmarks) EXPECT_TRUE(search->hits.count(l.tag_id)) << l.id << " not found";
+  for (const Landmark& l : plant.landmarks) EXPECT_TRUE(search->hits.count(l.tag_id)) << l.id << " not found";
   EXPECT_TRUE(search->unknown_tags.empty());
   EXPECT_GT(search->seconds, 0.0);
 
   auto prediction = PredictMarks(ctx, search->hits, options);
   ASSERT_TRUE(prediction.has_value());
   EXPECT_TRUE(prediction->hidden.empty());  // paper-line hides nothing from the camera
-  const Eigen::Vector3d true_camera = plant->simulation->plant_from_camera.translation;
+  const Eigen::Vector3d true_camera = plant.simulation->plant_from_camera.translation;
   EXPECT_LT((prediction->plant_from_camera.translation - true_camera).norm(), 0.05);
 
   // Each predicted aim at zoom 4000 (8.3x, 12.5 x 7.1 deg): the mark within
   // 0.3 deg of the centre (the true marks stand within 5 mm of their expected
   // poses; a pose or sign error would put them degrees off, or out of view).
   const double zoom = 4000.0;
-  const Intrinsics k = profile.zoom.IntrinsicsAt(zoom);
-  for (const Facility& f : plant->facilities) {
+  const Intrinsics k = (*bench)->profile().zoom.IntrinsicsAt(zoom);
+  for (const Facility& f : plant.facilities) {
     ASSERT_TRUE(prediction->hits.count(f.tag_id)) << f.id << " not predicted";
     const RoughHit& hit = prediction->hits.at(f.tag_id);
     EXPECT_TRUE(hit.predicted);
-    ASSERT_TRUE((*camera)->MoveAbsolute({hit.aim.pan, hit.aim.tilt, zoom}, 1.0).ok());
-    ASSERT_TRUE((*camera)->WaitUntilIdle(60.0).ok());
-    auto frame = (*camera)->GrabFrame();
+    ASSERT_TRUE(camera.MoveAbsolute({hit.aim.pan, hit.aim.tilt, zoom}, 1.0).ok());
+    ASSERT_TRUE(camera.WaitUntilIdle(60.0).ok());
+    auto frame = camera.GrabFrame();
     ASSERT_TRUE(frame.ok()) << frame.error().ToString();
-    auto detections = detector->Detect(frame->image);
+    auto detections = ctx.detector.Detect(frame->image);
     ASSERT_TRUE(detections.ok()) << detections.error().ToString();
     bool seen = false;
     for (const TagDetection& det : *detections) {
@@ -67,14 +62,9 @@ TEST(GuidedSearch, FindsTheLandmarksAndPredictsEveryMark) {
 
 // Fewer sightings than min_landmarks: no pose, no predictions.
 TEST(PredictMarks, NeedsThreeLandmarkSightings) {
-  auto plant = LoadScenario("paper-line");
-  ASSERT_TRUE(plant.ok()) << plant.error().ToString();
-  auto camera = SimPtzCamera::Create(*plant);
-  ASSERT_TRUE(camera.ok()) << camera.error().ToString();
-  auto detector = AprilTagDetector::Create({});
-  ASSERT_TRUE(detector.ok()) << detector.error().ToString();
-  const CameraProfile profile = DefaultCameraProfile();
-  ScanContext ctx{**camera, *detector, profile.zoom, profile.ApproachCorrection(), *plant, {}};
+  auto bench = scan_test::SimScanBench::FromScenario("paper-line");
+  ASSERT_TRUE(bench.ok()) << bench.error().ToString();
+  ScanContext& ctx = (*bench)->ctx();
   auto search = GuidedSearch(ctx, GuidedSearchOptions{});
   ASSERT_TRUE(search.ok()) << search.error().ToString();
   std::map<int, RoughHit> two;

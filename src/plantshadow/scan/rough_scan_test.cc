@@ -9,6 +9,7 @@
 #include "plantshadow/core/units.h"
 #include "plantshadow/plant/scenarios.h"
 #include "plantshadow/scan/scan.h"
+#include "plantshadow/scan/scan_test_util.h"
 
 namespace plantshadow {
 namespace {
@@ -41,14 +42,11 @@ TEST(PaperRows, FromTheHorizonDownByTheApertureAngles) {
 // within the paper fine scan's approach offset (0.1 deg) of the image centre at
 // the fine zoom, so that scan can take it from there.
 TEST(PaperRoughScan, FindsTheFarWallLandmarksOfPaperLine) {
-  auto plant = LoadScenario("paper-line");
-  ASSERT_TRUE(plant.ok()) << plant.error().ToString();
-  auto camera = SimPtzCamera::Create(*plant);
-  ASSERT_TRUE(camera.ok()) << camera.error().ToString();
-  auto detector = AprilTagDetector::Create({});
-  ASSERT_TRUE(detector.ok()) << detector.error().ToString();
-  const CameraProfile profile = DefaultCameraProfile();
-  ScanContext ctx{**camera, *detector, profile.zoom, profile.ApproachCorrection(), *plant, {}};
+  auto bench = scan_test::SimScanBench::FromScenario("paper-line");
+  ASSERT_TRUE(bench.ok()) << bench.error().ToString();
+  ScanContext& ctx = (*bench)->ctx();
+  SimPtzCamera& camera = (*bench)->camera();
+  const CameraProfile& profile = (*bench)->profile();
   const ScanOptions defaults = DefaultScanOptions(ScanStrategy::kPaper);
   RoughScanOptions options = defaults.rough;
   ASSERT_NEAR(options.fixed_zoom, 2222.0, 0.0);
@@ -66,12 +64,12 @@ TEST(PaperRoughScan, FindsTheFarWallLandmarksOfPaperLine) {
     // Look at the aim with the fine scan's zoom, entering from below like it.
     const double zoom = defaults.paper.zoom;
     const double below = DegToRad(0.2);
-    ASSERT_TRUE((*camera)->MoveAbsolute({hit.aim.pan - below, hit.aim.tilt - below, zoom}, 1.0).ok());
-    ASSERT_TRUE((*camera)->MoveAbsolute({hit.aim.pan, hit.aim.tilt, zoom}, 0.01).ok());
-    ASSERT_TRUE((*camera)->WaitUntilIdle(60.0).ok());
-    auto frame = (*camera)->GrabFrame();
+    ASSERT_TRUE(camera.MoveAbsolute({hit.aim.pan - below, hit.aim.tilt - below, zoom}, 1.0).ok());
+    ASSERT_TRUE(camera.MoveAbsolute({hit.aim.pan, hit.aim.tilt, zoom}, 0.01).ok());
+    ASSERT_TRUE(camera.WaitUntilIdle(60.0).ok());
+    auto frame = camera.GrabFrame();
     ASSERT_TRUE(frame.ok()) << frame.error().ToString();
-    auto detections = detector->Detect(frame->image);
+    auto detections = ctx.detector.Detect(frame->image);
     ASSERT_TRUE(detections.ok()) << detections.error().ToString();
     const Intrinsics k = profile.zoom.IntrinsicsAt(zoom);
     bool seen = false;

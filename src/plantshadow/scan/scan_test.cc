@@ -4,9 +4,7 @@
 
 #include <map>
 
-#include "plantshadow/camera/camera_profile.h"
-#include "plantshadow/camera/sim/sim_ptz_camera.h"
-#include "plantshadow/plant/scenarios.h"
+#include "plantshadow/scan/scan_test_util.h"
 
 namespace plantshadow {
 namespace {
@@ -31,18 +29,14 @@ std::map<int, TagObservation> FineByTag(const Observations& obs) {
 // stages handed to the checkpoint in order, and no sweep of the hall for
 // missing tags (there are none).
 TEST(RunScan, FastScanObservesEveryTagAndCheckpointsItsStagesInOrder) {
-  auto plant = LoadScenario("paper-line");
-  ASSERT_TRUE(plant.ok()) << plant.error().ToString();
-  auto camera = SimPtzCamera::Create(*plant);
-  ASSERT_TRUE(camera.ok()) << camera.error().ToString();
-  auto detector = AprilTagDetector::Create({});
-  ASSERT_TRUE(detector.ok()) << detector.error().ToString();
-  const CameraProfile profile = DefaultCameraProfile();
-  ScanContext ctx{**camera, *detector, profile.zoom, profile.ApproachCorrection(), *plant, {}};
+  auto bench = scan_test::SimScanBench::FromScenario("paper-line");
+  ASSERT_TRUE(bench.ok()) << bench.error().ToString();
+  ScanContext& ctx = (*bench)->ctx();
 
   ScanState state;
   std::vector<ScanStage> stages;
-  auto scan = RunScan(ctx, FastOptions(profile, plant->simulation->seed), &state, [&](const ScanState& s) {
+  const ScanOptions options = FastOptions((*bench)->profile(), (*bench)->plant().simulation->seed);
+  auto scan = RunScan(ctx, options, &state, [&](const ScanState& s) {
     if (stages.empty() || stages.back() != s.stage) stages.push_back(s.stage);
     return Status::Ok();
   });
@@ -65,20 +59,14 @@ TEST(RunScan, FastScanObservesEveryTagAndCheckpointsItsStagesInOrder) {
 // new camera, it visits only the tags not yet done: the done ones keep their
 // observations unchanged, and every tag ends up observed exactly once.
 TEST(RunScan, ContinuesFromABrokenOffFineStageWithoutRepeatingDoneViews) {
-  auto plant = LoadScenario("paper-line");
-  ASSERT_TRUE(plant.ok()) << plant.error().ToString();
-  auto detector = AprilTagDetector::Create({});
-  ASSERT_TRUE(detector.ok()) << detector.error().ToString();
-  const CameraProfile profile = DefaultCameraProfile();
-  const ScanOptions options = FastOptions(profile, plant->simulation->seed);
+  auto first = scan_test::SimScanBench::FromScenario("paper-line");
+  ASSERT_TRUE(first.ok()) << first.error().ToString();
+  const ScanOptions options = FastOptions((*first)->profile(), (*first)->plant().simulation->seed);
 
   ScanState state;
   {
-    auto camera = SimPtzCamera::Create(*plant);
-    ASSERT_TRUE(camera.ok()) << camera.error().ToString();
-    ScanContext ctx{**camera, *detector, profile.zoom, profile.ApproachCorrection(), *plant, {}};
     int fine_views = 0;
-    auto broken = RunScan(ctx, options, &state, [&](const ScanState& s) -> Status {
+    auto broken = RunScan((*first)->ctx(), options, &state, [&](const ScanState& s) -> Status {
       if (s.stage == ScanStage::kFine && !s.fine_done_tags.empty() && ++fine_views == 3)
         return MakeError(ErrorCode::kTimeout, "camera stopped answering");
       return Status::Ok();
@@ -92,9 +80,9 @@ TEST(RunScan, ContinuesFromABrokenOffFineStageWithoutRepeatingDoneViews) {
   ASSERT_FALSE(before.empty());
   ASSERT_LT(before.size(), 13u);
 
-  auto camera = SimPtzCamera::Create(*plant);
-  ASSERT_TRUE(camera.ok()) << camera.error().ToString();
-  ScanContext ctx{**camera, *detector, profile.zoom, profile.ApproachCorrection(), *plant, {}};
+  auto second = scan_test::SimScanBench::Create((*first)->plant());  // a new camera, its clock at 0
+  ASSERT_TRUE(second.ok()) << second.error().ToString();
+  ScanContext& ctx = (*second)->ctx();
   auto resumed = RunScan(ctx, options, &state, nullptr);
   ASSERT_TRUE(resumed.ok()) << resumed.error().ToString();
   const std::map<int, TagObservation> after = FineByTag(*resumed);
