@@ -68,13 +68,7 @@ std::string ReportJson(const Plant& plant, const Observations& obs, const Shadow
   json landmarks = json::array();
   json rejected = json::array();
   for (const auto& l : shadow.landmarks) {
-    landmarks.push_back({{"id", l.id},
-                         {"tag_id", l.tag_id},
-                         {"found", l.found},
-                         {"rejected", l.rejected},
-                         {"residual_deg", RadToDeg(l.residual)},
-                         {"normalized_residual", l.normalized_residual},
-                         {"message", l.message}});
+    landmarks.push_back(LandmarkResultToJson(l));
     if (l.rejected) rejected.push_back(l.id);
   }
   camera["landmarks"] = landmarks;

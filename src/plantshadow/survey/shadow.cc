@@ -39,6 +39,16 @@ const FacilityResult* Shadow::FindFacility(const std::string& id) const {
   return nullptr;
 }
 
+json LandmarkResultToJson(const LandmarkResult& l) {
+  return {{"id", l.id},
+          {"tag_id", l.tag_id},
+          {"found", l.found},
+          {"rejected", l.rejected},
+          {"residual_deg", RadToDeg(l.residual)},
+          {"normalized_residual", l.normalized_residual},
+          {"message", l.message}};
+}
+
 std::string ShadowToJson(const Shadow& s) {
   json j;
   j["format"] = "plantshadow-layout";
@@ -75,15 +85,7 @@ std::string ShadowToJson(const Shadow& s) {
   }
   j["facilities"] = facilities;
   json landmarks = json::array();
-  for (const auto& l : s.landmarks) {
-    landmarks.push_back({{"id", l.id},
-                         {"tag_id", l.tag_id},
-                         {"found", l.found},
-                         {"rejected", l.rejected},
-                         {"residual_deg", RadToDeg(l.residual)},
-                         {"normalized_residual", l.normalized_residual},
-                         {"message", l.message}});
-  }
+  for (const auto& l : s.landmarks) landmarks.push_back(LandmarkResultToJson(l));
   j["landmarks"] = landmarks;
   return j.dump(2) + "\n";
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
 
 #include "plantshadow/core/error.h"
 #include "plantshadow/geometry/planar_pose.h"
@@ -66,6 +67,9 @@ struct Shadow {
 
 // layout.json
 std::string ShadowToJson(const Shadow& shadow);
+// One landmark's entry, as layout.json and report.json write it: id, tag_id,
+// found, rejected, residual_deg, normalized_residual, message.
+nlohmann::json LandmarkResultToJson(const LandmarkResult& landmark);
 // `source` names the file in error messages.
 Result<Shadow> ShadowFromJson(const std::string& text, const std::string& source);
 
