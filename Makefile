@@ -22,6 +22,7 @@ test-asan:
 	@$(MAKE) --no-print-directory test PRESET=asan
 
 bench: build
+	@cmake --build --preset $(PRESET) -j $(JOBS) --target benchmarks
 	@bash scripts/bench.sh build/$(PRESET)
 
 format:
