@@ -51,7 +51,8 @@ struct Run {
 };
 
 // The tags that something stands in front of, seen from the true camera at the
-// true layout (the simulation's poses, landmarks where they really are).
+// true layout (the simulation's poses, landmarks where they really are): the
+// planned-layout check of plant/line_of_sight.h on a plant whose plan is the truth.
 std::set<int> HiddenAtTruth(const Plant& truth) {
   Plant at_truth = truth;
   const SimulationSpec& sim = *truth.simulation;
@@ -60,18 +61,12 @@ std::set<int> HiddenAtTruth(const Plant& truth) {
     auto pose = sim.plant_from_facility.find(f.id);
     if (pose != sim.plant_from_facility.end()) f.expected_plant_from_facility = pose->second;
   }
-  std::set<int> hidden;
-  const Eigen::Vector3d eye = sim.plant_from_camera.translation;
-  for (const Landmark& l : at_truth.landmarks) {
+  for (Landmark& l : at_truth.landmarks) {
     auto moved = sim.landmark_true_position.find(l.id);
-    const Eigen::Vector3d at = moved != sim.landmark_true_position.end() ? moved->second : l.position;
-    if (BlockerOfSight(at_truth, eye, at)) hidden.insert(l.tag_id);
+    if (moved != sim.landmark_true_position.end()) l.position = moved->second;
   }
-  for (const Facility& f : at_truth.facilities) {
-    if (!f.expected_plant_from_facility) continue;
-    if (BlockerOfSight(at_truth, eye, *f.expected_plant_from_facility * f.facility_from_marker.position, &f))
-      hidden.insert(f.tag_id);
-  }
+  std::set<int> hidden;
+  for (const HiddenTag& h : HiddenTags(at_truth)) hidden.insert(h.tag_id);
   return hidden;
 }
 

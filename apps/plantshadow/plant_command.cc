@@ -30,7 +30,7 @@ RunFn SetupPlant(CLI::App& sub) {
     }
     if (*show) PrintPlantSummary(*plant, std::cout);
     // Valid, but a tag the camera cannot see from where it hangs cannot be measured.
-    for (const std::string& hidden : HiddenTags(*plant)) std::cout << "warning: " << hidden << "\n";
+    for (const HiddenTag& hidden : HiddenTags(*plant)) std::cout << "warning: " << hidden.message << "\n";
     std::cout << "ok\n";
     return 0;
   };

@@ -57,20 +57,20 @@ std::optional<std::string> BlockerOfSight(const Plant& plant, const Eigen::Vecto
   return blocker;
 }
 
-std::vector<std::string> HiddenTags(const Plant& plant) {
-  std::vector<std::string> out;
+std::vector<HiddenTag> HiddenTags(const Plant& plant) {
+  std::vector<HiddenTag> out;
   if (!plant.camera.approximate_position) return out;
   const Eigen::Vector3d eye = *plant.camera.approximate_position;
   for (const Landmark& l : plant.landmarks)
     if (auto blocker = BlockerOfSight(plant, eye, l.position))
-      out.push_back("landmark " + l.id + " (tag " + std::to_string(l.tag_id) +
-                    ") is hidden from the camera by " + *blocker);
+      out.push_back({l.tag_id, "landmark " + l.id + " (tag " + std::to_string(l.tag_id) +
+                                   ") is hidden from the camera by " + *blocker});
   for (const Facility& f : plant.facilities) {
     if (!f.expected_plant_from_facility) continue;
     const Eigen::Vector3d mark = *f.expected_plant_from_facility * f.facility_from_marker.position;
     if (auto blocker = BlockerOfSight(plant, eye, mark, &f))
-      out.push_back("facility " + f.id + ": its mark (tag " + std::to_string(f.tag_id) +
-                    ") is hidden from the camera by " + *blocker);
+      out.push_back({f.tag_id, "facility " + f.id + ": its mark (tag " + std::to_string(f.tag_id) +
+                                   ") is hidden from the camera by " + *blocker});
   }
   return out;
 }

@@ -27,8 +27,12 @@ std::optional<std::string> BlockerOfSight(const Plant& plant, const Eigen::Vecto
 
 // The tags hidden from the camera's approximate position at the planned layout
 // (landmarks at their surveyed positions, marks at their facility's expected
-// pose), one line per tag for people, e.g. "landmark LE1 (tag 2) is hidden from
+// pose), each with a line for people, e.g. "landmark LE1 (tag 2) is hidden from
 // the camera by column C9". Empty without an approximate camera position.
-std::vector<std::string> HiddenTags(const Plant& plant);
+struct HiddenTag {
+  int tag_id = -1;
+  std::string message;
+};
+std::vector<HiddenTag> HiddenTags(const Plant& plant);
 
 }  // namespace plantshadow
