@@ -38,25 +38,17 @@ TEST(GuidedSearch, FindsTheLandmarksAndPredictsEveryMark) {
   // 0.3 deg of the centre (the true marks stand within 5 mm of their expected
   // poses; a pose or sign error would put them degrees off, or out of view).
   const double zoom = 4000.0;
-  const Intrinsics k = (*bench)->profile().zoom.IntrinsicsAt(zoom);
   for (const Facility& f : plant.facilities) {
     ASSERT_TRUE(prediction->hits.count(f.tag_id)) << f.id << " not predicted";
     const RoughHit& hit = prediction->hits.at(f.tag_id);
     EXPECT_TRUE(hit.predicted);
     ASSERT_TRUE(camera.MoveAbsolute({hit.aim.pan, hit.aim.tilt, zoom}, 1.0).ok());
-    ASSERT_TRUE(camera.WaitUntilIdle(60.0).ok());
-    auto frame = camera.GrabFrame();
-    ASSERT_TRUE(frame.ok()) << frame.error().ToString();
-    auto detections = ctx.detector.Detect(frame->image);
-    ASSERT_TRUE(detections.ok()) << detections.error().ToString();
-    bool seen = false;
-    for (const TagDetection& det : *detections) {
-      if (det.id != f.tag_id) continue;
-      seen = true;
-      const double off_deg = RadToDeg(std::atan((det.centre - Eigen::Vector2d(k.cx, k.cy)).norm() / k.fx));
-      EXPECT_LT(off_deg, 0.3) << f.id << ": the mark is " << off_deg << " deg off the centre at its predicted aim";
+    auto off_deg = (*bench)->TagOffCentreDeg(f.tag_id);
+    ASSERT_TRUE(off_deg.ok()) << off_deg.error().ToString();
+    EXPECT_TRUE(off_deg->has_value()) << f.id << ": its mark is not in view at its predicted aim";
+    if (off_deg->has_value()) {
+      EXPECT_LT(**off_deg, 0.3) << f.id << ": the mark is " << **off_deg << " deg off the centre at its predicted aim";
     }
-    EXPECT_TRUE(seen) << f.id << ": its mark is not in view at its predicted aim";
   }
 }
 

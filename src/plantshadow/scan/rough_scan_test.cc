@@ -46,7 +46,6 @@ TEST(PaperRoughScan, FindsTheFarWallLandmarksOfPaperLine) {
   ASSERT_TRUE(bench.ok()) << bench.error().ToString();
   ScanContext& ctx = (*bench)->ctx();
   SimPtzCamera& camera = (*bench)->camera();
-  const CameraProfile& profile = (*bench)->profile();
   const ScanOptions defaults = DefaultScanOptions(ScanStrategy::kPaper);
   RoughScanOptions options = defaults.rough;
   ASSERT_NEAR(options.fixed_zoom, 2222.0, 0.0);
@@ -66,20 +65,10 @@ TEST(PaperRoughScan, FindsTheFarWallLandmarksOfPaperLine) {
     const double below = DegToRad(0.2);
     ASSERT_TRUE(camera.MoveAbsolute({hit.aim.pan - below, hit.aim.tilt - below, zoom}, 1.0).ok());
     ASSERT_TRUE(camera.MoveAbsolute({hit.aim.pan, hit.aim.tilt, zoom}, 0.01).ok());
-    ASSERT_TRUE(camera.WaitUntilIdle(60.0).ok());
-    auto frame = camera.GrabFrame();
-    ASSERT_TRUE(frame.ok()) << frame.error().ToString();
-    auto detections = ctx.detector.Detect(frame->image);
-    ASSERT_TRUE(detections.ok()) << detections.error().ToString();
-    const Intrinsics k = profile.zoom.IntrinsicsAt(zoom);
-    bool seen = false;
-    for (const TagDetection& det : *detections) {
-      if (det.id != id) continue;
-      seen = true;
-      const double off_deg = RadToDeg(std::atan((det.centre - Eigen::Vector2d(k.cx, k.cy)).norm() / k.fx));
-      EXPECT_LT(off_deg, 0.1) << "tag " << id << " is " << off_deg << " deg off the centre at its aim";
-    }
-    EXPECT_TRUE(seen) << "tag " << id << " not in the frame at its aim";
+    auto off_deg = (*bench)->TagOffCentreDeg(id);
+    ASSERT_TRUE(off_deg.ok()) << off_deg.error().ToString();
+    ASSERT_TRUE(off_deg->has_value()) << "tag " << id << " not in the frame at its aim";
+    EXPECT_LT(**off_deg, 0.1) << "tag " << id << " is " << **off_deg << " deg off the centre at its aim";
   }
 }
 

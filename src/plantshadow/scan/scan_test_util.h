@@ -3,6 +3,7 @@
 // scan on `sim:`. The bench owns everything the context refers to.
 #pragma once
 
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -11,6 +12,7 @@
 #include "plantshadow/camera/camera_profile.h"
 #include "plantshadow/camera/sim/sim_ptz_camera.h"
 #include "plantshadow/core/error.h"
+#include "plantshadow/core/units.h"
 #include "plantshadow/plant/scenarios.h"
 #include "plantshadow/scan/scan_context.h"
 #include "plantshadow/vision/apriltag_detector.h"
@@ -42,6 +44,22 @@ class SimScanBench {
   AprilTagDetector& detector() { return *detector_; }
   const CameraProfile& profile() const { return profile_; }
   ScanContext& ctx() { return *ctx_; }
+
+  // Once the camera rests: how far tag `tag_id` is from the centre of a new
+  // frame, degrees (through the profile's intrinsics at the frame's zoom), or
+  // nullopt when it is not in the frame.
+  Result<std::optional<double>> TagOffCentreDeg(int tag_id) {
+    PS_RETURN_IF_ERROR(camera_->WaitUntilIdle(60.0));
+    Result<Frame> frame = camera_->GrabFrame();
+    if (!frame.ok()) return frame.error();
+    auto detections = detector_->Detect(frame->image);
+    if (!detections.ok()) return detections.error();
+    const Intrinsics k = profile_.zoom.IntrinsicsAt(frame->position.zoom);
+    for (const TagDetection& det : *detections)
+      if (det.id == tag_id)
+        return std::optional<double>(RadToDeg(std::atan((det.centre - Eigen::Vector2d(k.cx, k.cy)).norm() / k.fx)));
+    return std::optional<double>();
+  }
 
  private:
   explicit SimScanBench(Plant plant) : plant_(std::move(plant)), profile_(DefaultCameraProfile()) {}
