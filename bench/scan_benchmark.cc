@@ -93,7 +93,10 @@ struct PaperOverrides {
   double fine_analysis_s = -1.0;   // >= 0: the fine scan's per-frame analysis time
   double rough_analysis_s = -1.0;  // >= 0: the rough scan's
   bool pan_then_tilt = false;      // PaperFineScanOptions::step_axes_together = false
-  bool Any() const { return fine_analysis_s >= 0.0 || rough_analysis_s >= 0.0 || pan_then_tilt; }
+  double fine_slew_speed = -1.0;   // > 0: the fine scan's moves to each tag's approach point
+  bool Any() const {
+    return fine_analysis_s >= 0.0 || rough_analysis_s >= 0.0 || pan_then_tilt || fine_slew_speed > 0.0;
+  }
 };
 
 Result<Run> Capture(const Plant& nominal, const Plant& truth, AprilTagDetector& detector,
@@ -114,6 +117,7 @@ Result<Run> Capture(const Plant& nominal, const Plant& truth, AprilTagDetector& 
     if (paper.fine_analysis_s >= 0.0) scan.paper.analysis_time_s = paper.fine_analysis_s;
     if (paper.rough_analysis_s >= 0.0) scan.rough.analysis_time_s = paper.rough_analysis_s;
     if (paper.pan_then_tilt) scan.paper.step_axes_together = false;
+    if (paper.fine_slew_speed > 0.0) scan.paper.slew_speed = paper.fine_slew_speed;
     auto observations = RunScan(ctx, scan);
     if (!observations.ok()) return observations.error();
     capture = SolveRecorded(nominal, *observations, method);
@@ -198,6 +202,10 @@ int Main(int argc, char** argv) {
                  "The same for the paper strategy's rough scan");
   app.add_flag("--paper-pan-then-tilt", paper_overrides.pan_then_tilt,
                "Paper fine scan: step pan until centred, then tilt (default: both axes in each step)");
+  app.add_option("--paper-fine-slew-speed", paper_overrides.fine_slew_speed,
+                 "Paper fine scan: speed fraction of the move to each tag's approach point (default 1; 0.01 "
+                 "if the 1 % of its steps were set once for the whole fine scan)")
+      ->check(CLI::Range(0.001, 1.0));
   app.add_option("--seeds", seeds, "paper-line seeds for fast + adjusted");
   app.add_option("--paper-seeds", paper_seeds, "paper-line seeds for paper + paper");
   app.add_flag("!--no-large-paper", large_paper, "Skip the paper strategy on large-hall");

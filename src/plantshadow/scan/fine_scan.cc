@@ -250,6 +250,7 @@ Result<FineScanResult> PaperFineScan(ScanContext& ctx, const std::map<int, Rough
   FineScanResult result;
   int done = 0;
   for (const auto& [id, hit] : hits) {
+    const double tag_start = ctx.camera.clock().Now();
     // Lower left of the marker centre, so the steps all go up in pan and tilt
     // and the backlash is always taken up the same way.
     PanTilt set = {hit.aim.pan - offset, std::max(-kPi / 2, hit.aim.tilt - offset)};
@@ -317,7 +318,8 @@ Result<FineScanResult> PaperFineScan(ScanContext& ctx, const std::map<int, Rough
     }
     LogDebug("paper fine scan: tag " + std::to_string(id) + (centred ? " centred" : " NOT centred") + " after " +
              std::to_string(steps) + " steps, " + std::to_string(approaches) + " approaches, " +
-             std::to_string(result.views - views_before) + " frames");
+             std::to_string(result.views - views_before) + " frames, " +
+             std::to_string(ctx.camera.clock().Now() - tag_start) + " s");
     std::vector<TagObservation> observed;
     if (centred && last) observed.push_back(*last);
     result.observations.insert(result.observations.end(), observed.begin(), observed.end());
