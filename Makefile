@@ -28,8 +28,11 @@ bench: build
 format:
 	@clang-format -i $$(git ls-files '*.cc' '*.h')
 
-tidy: build
-	@clang-tidy -p build/$(PRESET) $$(git ls-files 'src/*.cc' 'apps/*.cc')
+# The debug preset compiles each file on its own (the release and asan presets
+# are unity builds), so its compile_commands.json names every source file.
+tidy:
+	@$(MAKE) --no-print-directory build PRESET=debug
+	@clang-tidy -p build/debug $$(git ls-files 'src/*.cc' 'apps/*.cc')
 
 clean:
 	@rm -rf build

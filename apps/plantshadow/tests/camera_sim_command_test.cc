@@ -20,6 +20,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_test_util.h"
+
 extern char** environ;
 
 namespace plantshadow {
@@ -28,12 +30,7 @@ namespace {
 namespace fs = std::filesystem;
 constexpr const char* kPassword = "cli-camera-pw-3";
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using cli_test::Slurp;
 
 // Starts PLANTSHADOW_CLI with `args`, stdout/stderr to files, the password in its environment.
 pid_t Spawn(const std::vector<std::string>& args, const fs::path& out, const fs::path& err) {

@@ -10,33 +10,15 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sys/wait.h>
 
+#include "cli_test_util.h"
 #include "plantshadow/vision/synthetic_tag.h"
 #include "plantshadow/vision/tag_image.h"
 
 namespace plantshadow {
 namespace {
 
-struct CliRun {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-CliRun RunCli(const std::string& args, const std::filesystem::path& dir) {
-  const auto out = dir / "stdout.txt";
-  const auto err = dir / "stderr.txt";
-  const std::string cmd = std::string(PLANTSHADOW_CLI) + " " + args + " >" + out.string() + " 2>" + err.string();
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream o(out), e(err);
-  std::stringstream so, se;
-  so << o.rdbuf();
-  se << e.rdbuf();
-  r.out = so.str();
-  r.err = se.str();
-  return r;
-}
+using cli_test::CliRun;
+using cli_test::RunCli;
 
 class DetectCommandTest : public ::testing::Test {
  protected:

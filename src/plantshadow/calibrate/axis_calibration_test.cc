@@ -7,14 +7,12 @@
 #include "plantshadow/core/units.h"
 #include "plantshadow/plant/scenarios.h"
 #include "plantshadow/survey/report.h"
+#include "plantshadow/vision/detector_test_util.h"
 
 namespace plantshadow {
 namespace {
 
-AprilTagDetector& Detector() {
-  static AprilTagDetector detector = std::move(AprilTagDetector::Create({}).value());
-  return detector;
-}
+using vision_test::SharedDetector;
 
 // The virtual camera of paper-line with an error model unlike the paper's
 // defaults, so a calibration that returned the initial profile would fail.
@@ -42,16 +40,18 @@ TEST(CalibrateAxes, RecoversTheVirtualCamerasErrorModel) {
   options.backlash_repeats = 5;
   options.repeatability_speeds = {0.01, 1.0};
   options.repeatability_repeats = 7;
-  auto result = CalibrateAxes(**camera, Detector(), *layout, DefaultCameraProfile(), options);
+  auto result = CalibrateAxes(**camera, SharedDetector(), *layout, DefaultCameraProfile(), options);
   ASSERT_TRUE(result.ok()) << result.error().ToString();
   for (const std::string& note : result->notes) std::cout << "note: " << note << "\n";
-  std::cout << "backlash pan " << RadToDeg(result->pan_backlash) << " tilt " << RadToDeg(result->tilt_backlash)
-            << " deg; a " << result->axes.tilt_slope << " b " << RadToDeg(result->axes.tilt_bias) << " deg; c "
-            << RadToDeg(result->axes.tilt_axis_offset) << " pan offset " << RadToDeg(result->axes.pan_offset)
-            << " deg; R(1%) " << RadToDeg(result->repeatability[0].pan_uniform_range) << "/"
+  std::cout << "backlash pan " << RadToDeg(result->pan_backlash) << " tilt "
+            << RadToDeg(result->tilt_backlash) << " deg; a " << result->axes.tilt_slope << " b "
+            << RadToDeg(result->axes.tilt_bias) << " deg; c " << RadToDeg(result->axes.tilt_axis_offset)
+            << " pan offset " << RadToDeg(result->axes.pan_offset) << " deg; R(1%) "
+            << RadToDeg(result->repeatability[0].pan_uniform_range) << "/"
             << RadToDeg(result->repeatability[0].tilt_uniform_range) << " R(100%) "
             << RadToDeg(result->repeatability[1].pan_uniform_range) << "/"
-            << RadToDeg(result->repeatability[1].tilt_uniform_range) << " deg; " << result->pairs.size() << " pairs\n";
+            << RadToDeg(result->repeatability[1].tilt_uniform_range) << " deg; " << result->pairs.size()
+            << " pairs\n";
 
   EXPECT_NEAR(RadToDeg(result->pan_backlash), m.pan_backlash_deg, 0.01);
   EXPECT_NEAR(RadToDeg(result->tilt_backlash), m.tilt_backlash_deg, 0.01);
@@ -78,7 +78,7 @@ TEST(CalibrateAxes, RecoversTheVirtualCamerasErrorModel) {
   ASSERT_TRUE(fresh.ok());
   CaptureOptions capture;
   capture.profile = profile;
-  auto captured = RunCapture(plant, **fresh, Detector(), capture);
+  auto captured = RunCapture(plant, **fresh, SharedDetector(), capture);
   ASSERT_TRUE(captured.ok()) << captured.error().ToString();
   auto acc = CompareWithTruth(captured->solution.shadow, plant.simulation);
   ASSERT_TRUE(acc.has_value());
@@ -88,7 +88,7 @@ TEST(CalibrateAxes, RecoversTheVirtualCamerasErrorModel) {
   // The paper's default profile does not fit this camera: markedly worse.
   auto again = SimPtzCamera::Create(plant);
   ASSERT_TRUE(again.ok());
-  auto uncalibrated = RunCapture(plant, **again, Detector(), {});
+  auto uncalibrated = RunCapture(plant, **again, SharedDetector(), {});
   ASSERT_TRUE(uncalibrated.ok()) << uncalibrated.error().ToString();
   auto acc0 = CompareWithTruth(uncalibrated->solution.shadow, plant.simulation);
   ASSERT_TRUE(acc0.has_value());

@@ -8,14 +8,12 @@
 #include "plantshadow/camera/sim/sim_ptz_camera.h"
 #include "plantshadow/core/units.h"
 #include "plantshadow/plant/scenarios.h"
+#include "plantshadow/vision/detector_test_util.h"
 
 namespace plantshadow {
 namespace {
 
-const AprilTagDetector& Detector() {
-  static AprilTagDetector detector = std::move(AprilTagDetector::Create({}).value());
-  return detector;
-}
+using vision_test::SharedDetector;
 
 // Synthetic corners projected with a known f: the fit returns it.
 TEST(FitFocalLength, RecoversTheFocalLengthOfExactProjections) {
@@ -27,7 +25,9 @@ TEST(FitFocalLength, RecoversTheFocalLengthOfExactProjections) {
     CornerSighting s;
     const Eigen::Vector3d centre(u(rng), u(rng), 6.0);
     for (size_t i = 0; i < 4; ++i) {
-      const Eigen::Vector3d x = centre + Eigen::Vector3d(i == 1 || i == 2 ? 0.03 : -0.03, i >= 2 ? 0.03 : -0.03, 0.01 * static_cast<double>(i));
+      const Eigen::Vector3d x =
+          centre + Eigen::Vector3d(i == 1 || i == 2 ? 0.03 : -0.03, i >= 2 ? 0.03 : -0.03,
+                                   0.01 * static_cast<double>(i));
       s.directions_in_camera[i] = x.normalized();
       s.pixels[i] = Eigen::Vector2d(cx + f * x.x() / x.z(), cy + f * x.y() / x.z());
     }
@@ -50,7 +50,7 @@ TEST(CalibrateZoom, RecoversTheVirtualCamerasFocalLengths) {
   ASSERT_TRUE(layout.ok()) << layout.error().ToString();
   ZoomCalibrationOptions options;
   options.zoom_steps = {1, 2500, 5000, 7500, 9999};
-  auto result = CalibrateZoom(**camera, Detector(), *layout, DefaultCameraProfile(), options);
+  auto result = CalibrateZoom(**camera, SharedDetector(), *layout, DefaultCameraProfile(), options);
   ASSERT_TRUE(result.ok()) << result.error().ToString();
   ASSERT_EQ(result->steps.size(), 5u);
   for (const ZoomStepFit& step : result->steps) {

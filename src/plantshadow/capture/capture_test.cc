@@ -9,21 +9,19 @@
 #include "plantshadow/plant/plant_file.h"
 #include "plantshadow/plant/scenarios.h"
 #include "plantshadow/survey/report.h"
+#include "plantshadow/vision/detector_test_util.h"
 
 namespace plantshadow {
 namespace {
 
-AprilTagDetector& Detector() {
-  static AprilTagDetector detector = std::move(AprilTagDetector::Create({}).value());
-  return detector;
-}
+using vision_test::SharedDetector;
 
 TEST(Capture, PaperLineFastAdjustedFindsEveryFacilityAccurately) {
   auto plant = LoadScenario("paper-line");
   ASSERT_TRUE(plant.ok()) << plant.error().ToString();
   auto camera = OpenCamera(*plant, "", 11u);
   ASSERT_TRUE(camera.ok()) << camera.error().ToString();
-  auto capture = RunCapture(*plant, **camera, Detector(), {});
+  auto capture = RunCapture(*plant, **camera, SharedDetector(), {});
   ASSERT_TRUE(capture.ok()) << capture.error().ToString();
   const Shadow& shadow = capture->solution.shadow;
   EXPECT_TRUE(capture->observations.missing_tags.empty());
@@ -56,12 +54,12 @@ TEST(Capture, AMarkHiddenAtThePlannedLayoutIsReportedNotSearchedFor) {
   ASSERT_TRUE(reference_plant.ok());
   auto reference_camera = OpenCamera(*reference_plant, "", 11u);
   ASSERT_TRUE(reference_camera.ok());
-  auto reference = RunCapture(*reference_plant, **reference_camera, Detector(), {});
+  auto reference = RunCapture(*reference_plant, **reference_camera, SharedDetector(), {});
   ASSERT_TRUE(reference.ok()) << reference.error().ToString();
 
   auto camera = OpenCamera(*plant, "", 11u);
   ASSERT_TRUE(camera.ok()) << camera.error().ToString();
-  auto capture = RunCapture(*plant, **camera, Detector(), {});
+  auto capture = RunCapture(*plant, **camera, SharedDetector(), {});
   ASSERT_TRUE(capture.ok()) << capture.error().ToString();
   EXPECT_EQ(capture->observations.missing_tags, std::vector<int>{f4_tag});
   EXPECT_EQ(capture->observations.hidden_tags, std::vector<int>{f4_tag});

@@ -9,14 +9,12 @@
 #include "plantshadow/core/units.h"
 #include "plantshadow/plant/scenarios.h"
 #include "plantshadow/survey/report.h"
+#include "plantshadow/vision/detector_test_util.h"
 
 namespace plantshadow {
 namespace {
 
-AprilTagDetector& Detector() {
-  static AprilTagDetector detector = std::move(AprilTagDetector::Create({}).value());
-  return detector;
-}
+using vision_test::SharedDetector;
 
 // A camera that, once armed, stops answering after `moves` more moves, with the
 // kind of message the HTTP client gives (camera, step, last reply).
@@ -52,7 +50,7 @@ TEST(ResumableCapture, AnInterruptedCaptureKeepsItsMeasurementsAndResumesToTheSa
   DyingCamera dying(**sim);
   std::vector<ScanState> checkpoints;
   ScanState state;
-  auto failed = RunCapture(*plant, dying, Detector(), {}, &state, [&](const ScanState& s) {
+  auto failed = RunCapture(*plant, dying, SharedDetector(), {}, &state, [&](const ScanState& s) {
     checkpoints.push_back(s);
     if (checkpoints.size() == 2) dying.Arm(3);
     return Status::Ok();
@@ -96,7 +94,7 @@ TEST(ResumableCapture, AnInterruptedCaptureKeepsItsMeasurementsAndResumesToTheSa
   // The camera is back: the capture continues where it stopped, without
   // visiting again what it had done.
   int resumed_checkpoints = 0;
-  auto resumed = RunCapture(*plant, **sim, Detector(), {}, &loaded->state, [&](const ScanState& s) {
+  auto resumed = RunCapture(*plant, **sim, SharedDetector(), {}, &loaded->state, [&](const ScanState& s) {
     if (resumed_checkpoints++ == 0) {
       EXPECT_GT(s.fine_done_tags.size(), saved.fine_done_tags.size());
     }

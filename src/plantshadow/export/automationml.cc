@@ -6,6 +6,7 @@
 
 #include <pugixml.hpp>
 
+#include "plantshadow/core/decimal.h"
 #include "plantshadow/core/units.h"
 
 namespace plantshadow {
@@ -14,12 +15,6 @@ namespace {
 constexpr const char* kFrameType = "AutomationMLBaseAttributeTypeLib/Frame";
 constexpr const char* kColladaInterface =
     "AutomationMLInterfaceClassLib/AutomationMLBaseInterface/ExternalDataConnector/COLLADAInterface";
-
-std::string Shortest(double v) {
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, r.ptr);
-}
 
 pugi::xml_node AddAttribute(pugi::xml_node parent, const char* name, const char* type, const std::string& value,
                             const char* unit = nullptr) {
@@ -32,7 +27,7 @@ pugi::xml_node AddAttribute(pugi::xml_node parent, const char* name, const char*
 }
 
 void AddDouble(pugi::xml_node parent, const char* name, double v, const char* unit) {
-  AddAttribute(parent, name, "xs:double", Shortest(v), unit);
+  AddAttribute(parent, name, "xs:double", ShortestDecimal(v), unit);
 }
 
 void AddFrame(pugi::xml_node parent, const Eigen::Vector3d& t, const Eigen::Vector3d& angles_deg) {

@@ -1,9 +1,10 @@
 #include "plantshadow/export/nav2_maps.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <sstream>
+
+#include "plantshadow/core/decimal.h"
 
 namespace plantshadow {
 namespace {
@@ -168,30 +169,24 @@ void Dilate(OccupancyGrid* g, double radius) {
   }
 }
 
-std::string Shortest(double v) {
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, r.ptr);
-}
-
 }  // namespace
 
 Status Nav2MapOptions::Check() const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
   if (!positive(resolution) || resolution > 1.0) {
-    return MakeError(ErrorCode::kInvalidArgument, "nav2 resolution: expected 0 < resolution <= 1 m, got " + Shortest(resolution));
+    return MakeError(ErrorCode::kInvalidArgument, "nav2 resolution: expected 0 < resolution <= 1 m, got " + ShortestDecimal(resolution));
   }
   if (!positive(laser_height)) {
-    return MakeError(ErrorCode::kInvalidArgument, "nav2 laser_height: expected a height above the floor in m, got " + Shortest(laser_height));
+    return MakeError(ErrorCode::kInvalidArgument, "nav2 laser_height: expected a height above the floor in m, got " + ShortestDecimal(laser_height));
   }
   if (!positive(amr_height)) {
-    return MakeError(ErrorCode::kInvalidArgument, "nav2 amr_height: expected a positive height in m, got " + Shortest(amr_height));
+    return MakeError(ErrorCode::kInvalidArgument, "nav2 amr_height: expected a positive height in m, got " + ShortestDecimal(amr_height));
   }
   if (!std::isfinite(safety_margin) || safety_margin < 0) {
-    return MakeError(ErrorCode::kInvalidArgument, "nav2 safety_margin: expected >= 0 m, got " + Shortest(safety_margin));
+    return MakeError(ErrorCode::kInvalidArgument, "nav2 safety_margin: expected >= 0 m, got " + ShortestDecimal(safety_margin));
   }
   if (!std::isfinite(border) || border < 0) {
-    return MakeError(ErrorCode::kInvalidArgument, "nav2 border: expected >= 0 m, got " + Shortest(border));
+    return MakeError(ErrorCode::kInvalidArgument, "nav2 border: expected >= 0 m, got " + ShortestDecimal(border));
   }
   return Status::Ok();
 }
@@ -201,7 +196,7 @@ Result<Nav2Maps> ComputeNav2Maps(const Plant& plant, const Shadow& shadow, const
   PS_RETURN_IF_ERROR(o.Check());
   const double cells = (plant.hall.length + 2 * o.border) * (plant.hall.width + 2 * o.border) / (o.resolution * o.resolution);
   if (cells > 4e8) {
-    return MakeError(ErrorCode::kInvalidArgument, "nav2 resolution " + Shortest(o.resolution) +
+    return MakeError(ErrorCode::kInvalidArgument, "nav2 resolution " + ShortestDecimal(o.resolution) +
                                                       " m gives more than 4e8 cells for this hall: expected a coarser resolution");
   }
   Nav2Maps maps;
@@ -265,8 +260,8 @@ std::string GridToYaml(const OccupancyGrid& g, const std::string& image_name) {
   std::ostringstream y;
   y << "image: " << image_name << "\n"
     << "mode: trinary\n"
-    << "resolution: " << Shortest(g.resolution) << "\n"
-    << "origin: [" << Shortest(g.origin.x()) << ", " << Shortest(g.origin.y()) << ", 0]\n"
+    << "resolution: " << ShortestDecimal(g.resolution) << "\n"
+    << "origin: [" << ShortestDecimal(g.origin.x()) << ", " << ShortestDecimal(g.origin.y()) << ", 0]\n"
     << "negate: 0\n"
     << "occupied_thresh: 0.65\n"
     << "free_thresh: 0.196\n";

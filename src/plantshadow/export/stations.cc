@@ -1,22 +1,16 @@
 #include "plantshadow/export/stations.h"
 
-#include <charconv>
 #include <cmath>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "plantshadow/core/decimal.h"
 #include "plantshadow/core/units.h"
 
 namespace plantshadow {
 namespace {
-
-std::string Shortest(double v) {
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, r.ptr);
-}
 
 std::string CsvField(const std::string& s) {
   if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
@@ -78,13 +72,13 @@ std::string StationsToYaml(const std::vector<StationPose>& stations, const Shado
     y << YAML::Key << "kind" << YAML::Value << s.kind;
     y << YAML::Key << "found" << YAML::Value << s.found;
     if (s.found) {
-      y << YAML::Key << "x" << YAML::Value << Shortest(s.plant_from_station.position.x());
-      y << YAML::Key << "y" << YAML::Value << Shortest(s.plant_from_station.position.y());
-      y << YAML::Key << "z" << YAML::Value << Shortest(s.plant_from_station.position.z());
-      y << YAML::Key << "yaw_deg" << YAML::Value << Shortest(RadToDeg(s.plant_from_station.yaw));
-      y << YAML::Key << "sigma_x" << YAML::Value << Shortest(std::sqrt(std::max(0.0, s.covariance(0, 0))));
-      y << YAML::Key << "sigma_y" << YAML::Value << Shortest(std::sqrt(std::max(0.0, s.covariance(1, 1))));
-      y << YAML::Key << "sigma_yaw_deg" << YAML::Value << Shortest(RadToDeg(std::sqrt(std::max(0.0, s.covariance(2, 2)))));
+      y << YAML::Key << "x" << YAML::Value << ShortestDecimal(s.plant_from_station.position.x());
+      y << YAML::Key << "y" << YAML::Value << ShortestDecimal(s.plant_from_station.position.y());
+      y << YAML::Key << "z" << YAML::Value << ShortestDecimal(s.plant_from_station.position.z());
+      y << YAML::Key << "yaw_deg" << YAML::Value << ShortestDecimal(RadToDeg(s.plant_from_station.yaw));
+      y << YAML::Key << "sigma_x" << YAML::Value << ShortestDecimal(std::sqrt(std::max(0.0, s.covariance(0, 0))));
+      y << YAML::Key << "sigma_y" << YAML::Value << ShortestDecimal(std::sqrt(std::max(0.0, s.covariance(1, 1))));
+      y << YAML::Key << "sigma_yaw_deg" << YAML::Value << ShortestDecimal(RadToDeg(std::sqrt(std::max(0.0, s.covariance(2, 2)))));
     }
     y << YAML::EndMap;
   }
@@ -141,9 +135,9 @@ std::string FacilitiesToCsv(const Shadow& shadow) {
         << (f.found ? "true" : "false");
     if (f.found) {
       const auto& p = f.plant_from_facility;
-      out << ',' << Shortest(p.position.x()) << ',' << Shortest(p.position.y()) << ',' << Shortest(p.position.z()) << ','
-          << Shortest(RadToDeg(p.yaw)) << ',' << Shortest(1e3 * f.SigmaX()) << ',' << Shortest(1e3 * f.SigmaY()) << ','
-          << Shortest(1e3 * f.SigmaXy()) << ',' << Shortest(RadToDeg(f.SigmaYaw()));
+      out << ',' << ShortestDecimal(p.position.x()) << ',' << ShortestDecimal(p.position.y()) << ',' << ShortestDecimal(p.position.z()) << ','
+          << ShortestDecimal(RadToDeg(p.yaw)) << ',' << ShortestDecimal(1e3 * f.SigmaX()) << ',' << ShortestDecimal(1e3 * f.SigmaY()) << ','
+          << ShortestDecimal(1e3 * f.SigmaXy()) << ',' << ShortestDecimal(RadToDeg(f.SigmaYaw()));
     } else {
       out << ",,,,,,,,";
     }

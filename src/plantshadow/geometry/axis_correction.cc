@@ -10,8 +10,6 @@
 namespace plantshadow {
 namespace {
 
-constexpr double kHalfPi = 1.5707963267948966;
-
 std::string PairName(size_t i) { return "pair " + std::to_string(i) + " (0-based)"; }
 
 }  // namespace

@@ -5,13 +5,10 @@
 #include <gtest/gtest.h>
 
 #include "plantshadow/core/units.h"
+#include "plantshadow/geometry/rigid3.h"
 
 namespace plantshadow {
 namespace {
-
-double RotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
-  return Eigen::AngleAxisd(a.transpose() * b).angle();
-}
 
 std::vector<LandmarkBearing> Observe(const Rigid3d& plant_from_camera, const std::vector<Eigen::Vector3d>& x) {
   const Rigid3d camera_from_plant = Inverse(plant_from_camera);
@@ -32,7 +29,7 @@ std::vector<Eigen::Vector3d> HallLandmarks(int n) {
 
 void ExpectPose(const DonnerResection& r, const Rigid3d& truth, double tol) {
   EXPECT_LT((r.plant_from_camera.translation - truth.translation).norm(), tol);
-  EXPECT_LT(RotationAngle(r.plant_from_camera.RotationMatrix(), truth.RotationMatrix()), tol);
+  EXPECT_LT(RotationAngleBetween(r.plant_from_camera.RotationMatrix(), truth.RotationMatrix()), tol);
   EXPECT_NEAR(r.plant_from_camera_sim3.scale, 1.0, tol);
 }
 
@@ -78,7 +75,7 @@ TEST(DonnerResection, RandomPosesExactRecovery) {
       const Result<DonnerResection> r = SolveDonnerResection(Observe(truth, x), options);
       ASSERT_TRUE(r.ok()) << r.error().ToString();
       if (n == 3 && r->ambiguous) ++ambiguous_minimal;
-      if (n == 3 && RotationAngle(r->plant_from_camera.RotationMatrix(), truth.RotationMatrix()) > 1e-6) {
+      if (n == 3 && RotationAngleBetween(r->plant_from_camera.RotationMatrix(), truth.RotationMatrix()) > 1e-6) {
         // Another Grunert solution lay nearer the hint: allowed only when ambiguous.
         EXPECT_TRUE(r->ambiguous);
         ++other_solution;
@@ -103,7 +100,7 @@ TEST(DonnerResection, NoisyBearingsGiveMillimetres) {
   const Result<DonnerResection> r = SolveDonnerResection(obs);
   ASSERT_TRUE(r.ok());
   EXPECT_LT((r->plant_from_camera.translation - truth.translation).norm(), 0.02);
-  EXPECT_LT(RotationAngle(r->plant_from_camera.RotationMatrix(), truth.RotationMatrix()), DegToRad(0.05));
+  EXPECT_LT(RotationAngleBetween(r->plant_from_camera.RotationMatrix(), truth.RotationMatrix()), DegToRad(0.05));
   EXPECT_GT(r->helmert_rms, 0.0);
   EXPECT_LT(r->helmert_rms, 0.01);
 }

@@ -5,13 +5,10 @@
 #include <gtest/gtest.h>
 
 #include "plantshadow/core/units.h"
+#include "plantshadow/geometry/rigid3.h"
 
 namespace plantshadow {
 namespace {
-
-double RotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
-  return Eigen::AngleAxisd(a.transpose() * b).angle();
-}
 
 Sim3d RandomSim3(std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -71,7 +68,7 @@ TEST(EstimateHelmert, ExactRecoveryMinimalAndOverdetermined) {
       const Result<HelmertFit> fit = EstimateHelmert(pairs);
       ASSERT_TRUE(fit.ok()) << fit.error().ToString();
       EXPECT_NEAR(fit->target_from_source.scale, truth.scale, 1e-12);
-      EXPECT_LT(RotationAngle(fit->target_from_source.RotationMatrix(), truth.RotationMatrix()), 1e-9);
+      EXPECT_LT(RotationAngleBetween(fit->target_from_source.RotationMatrix(), truth.RotationMatrix()), 1e-9);
       EXPECT_LT((fit->target_from_source.translation - truth.translation).norm(), 1e-9);
       EXPECT_LT(fit->rms, 1e-9);
     }
@@ -84,7 +81,7 @@ TEST(EstimateHelmert, CeilingCameraAtGimbalLockOfEulerAngles) {
   std::mt19937 rng(5);
   const Result<HelmertFit> fit = EstimateHelmert(PairsFor(truth, 5, rng));
   ASSERT_TRUE(fit.ok());
-  EXPECT_LT(RotationAngle(fit->target_from_source.RotationMatrix(), truth.RotationMatrix()), 1e-9);
+  EXPECT_LT(RotationAngleBetween(fit->target_from_source.RotationMatrix(), truth.RotationMatrix()), 1e-9);
   EXPECT_LT((RotationFromHelmertAngles(fit->alpha_beta_gamma) - truth.RotationMatrix()).norm(), 1e-9);
 }
 
@@ -116,7 +113,7 @@ TEST(EstimateHelmert, NoisyFitIsTheLeastSquaresOptimum) {
   EXPECT_LT(sum_w.norm(), 1e-9);
   // And close to the truth: 10 points over +-8 m with 1 cm noise.
   EXPECT_NEAR(fit->target_from_source.scale, truth.scale, 3e-3);
-  EXPECT_LT(RotationAngle(r, truth.RotationMatrix()), 3e-3);
+  EXPECT_LT(RotationAngleBetween(r, truth.RotationMatrix()), 3e-3);
   EXPECT_NEAR(fit->rms, 0.01 * std::sqrt(3.0 * (10 - 7) / 10.0), 0.01);
 }
 

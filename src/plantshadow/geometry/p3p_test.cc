@@ -7,15 +7,15 @@
 namespace plantshadow {
 namespace {
 
-struct Scene {
+struct P3pScene {
   Rigid3d world_from_camera;
   std::array<Eigen::Vector3d, 3> points;
   std::array<Eigen::Vector3d, 3> bearings;
 };
 
-Scene RandomScene(std::mt19937& rng) {
+P3pScene RandomScene(std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Scene s;
+  P3pScene s;
   s.world_from_camera = Rigid3d(Eigen::Quaterniond::UnitRandom(), Eigen::Vector3d(u(rng), u(rng), u(rng)) * 5.0);
   for (int i = 0; i < 3; ++i) {
     // Points in front-ish of the camera at 2..10 m.
@@ -36,7 +36,7 @@ TEST(P3P, TrueSolutionIsAmongTheSolutionsAndAllSolutionsFitTheData) {
   std::mt19937 rng(42);
   int total_solutions = 0;
   for (int trial = 0; trial < 500; ++trial) {
-    const Scene s = RandomScene(rng);
+    const P3pScene s = RandomScene(rng);
     const auto sols = SolveP3P(s.bearings, s.points);
     ASSERT_FALSE(sols.empty()) << "trial " << trial;
     ASSERT_LE(sols.size(), 4u);

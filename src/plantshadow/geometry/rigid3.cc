@@ -26,4 +26,8 @@ Eigen::Matrix3d RotX(double angle) { return Eigen::AngleAxisd(angle, Eigen::Vect
 
 double YawOf(const Eigen::Matrix3d& r) { return std::atan2(r(1, 0), r(0, 0)); }
 
+double RotationAngleBetween(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return Eigen::AngleAxisd(a.transpose() * b).angle();
+}
+
 }  // namespace plantshadow

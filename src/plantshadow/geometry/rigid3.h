@@ -35,4 +35,8 @@ Eigen::Matrix3d RotX(double angle);
 // Yaw of a rotation: the angle of its x axis in the xy plane, atan2(R10, R00).
 double YawOf(const Eigen::Matrix3d& r);
 
+// The angle of the rotation that takes `a` to `b` (of a^T b), in [0, pi]: how far
+// apart two orientations are, whatever the axis.
+double RotationAngleBetween(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b);
+
 }  // namespace plantshadow

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "plantshadow/core/units.h"
+
 namespace plantshadow {
 namespace {
 
@@ -26,6 +28,15 @@ TEST(Rigid3d, YawOfRotZ) {
   EXPECT_NEAR(YawOf(RotZ(-2.9)), -2.9, 1e-15);
   // A rotation about x (a camera looking down) keeps the x axis and its yaw.
   EXPECT_NEAR(YawOf(RotZ(1.1) * RotX(3.14159)), 1.1, 1e-12);
+}
+
+TEST(Rigid3d, RotationAngleBetweenIsTheAngleOfTheRelativeRotation) {
+  const Eigen::Matrix3d a = RotZ(0.4) * RotX(2.0);
+  EXPECT_NEAR(RotationAngleBetween(a, a), 0.0, 1e-7);
+  EXPECT_NEAR(RotationAngleBetween(a, a * RotY(0.25)), 0.25, 1e-12);
+  EXPECT_NEAR(RotationAngleBetween(a * RotY(0.25), a), 0.25, 1e-12);
+  EXPECT_NEAR(RotationAngleBetween(RotZ(0.1), RotZ(-3.0)), 3.1, 1e-12);  // the far way round is 2 pi - 3.1
+  EXPECT_NEAR(RotationAngleBetween(RotZ(1.0), RotZ(1.0) * RotX(kPi)), kPi, 1e-9);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "plantshadow/core/units.h"
+#include "plantshadow/geometry/rigid3.h"
 
 namespace plantshadow {
 namespace {
@@ -19,7 +20,7 @@ Intrinsics Hd(double f) {
   return k;
 }
 
-struct Scene {
+struct TagScene {
   Rigid3d plant_from_camera;
   Rigid3d plant_from_marker;
   PanTilt pan_tilt;
@@ -48,9 +49,9 @@ struct Scene {
 };
 
 // A ceiling camera 7 m up, z down, looking at a face-up tag on a facility top.
-Scene CeilingScene(double marker_yaw, const Eigen::Vector3d& marker_position, double pan_off_deg = 0.0,
+TagScene CeilingScene(double marker_yaw, const Eigen::Vector3d& marker_position, double pan_off_deg = 0.0,
                    double tilt_off_deg = 0.0) {
-  Scene s;
+  TagScene s;
   s.plant_from_camera = Rigid3d(Eigen::Matrix3d(RotZ(0.4) * RotX(kPi)), Eigen::Vector3d(9.5, 7.2, 7.0));
   s.plant_from_marker = Rigid3d(RotZ(marker_yaw), marker_position);
   s.pan_tilt = PanTiltFromBearing(Inverse(s.plant_from_camera) * marker_position);
@@ -66,7 +67,7 @@ TEST(TagYaw, GeneralFormExactAnywhereInTheImage) {
   for (const auto& p : positions) {
     for (double yaw_deg = -175; yaw_deg <= 180; yaw_deg += 35) {
       for (const auto& [dp, dt] : std::vector<std::pair<double, double>>{{0, 0}, {8, 5}, {-10, -4}}) {
-        const Scene s = CeilingScene(DegToRad(yaw_deg), p, dp, dt);
+        const TagScene s = CeilingScene(DegToRad(yaw_deg), p, dp, dt);
         const Result<MarkerYaw> r =
             MarkerYawFromCorners(s.Corners(), s.Pixels(), s.k, s.pan_tilt, s.plant_from_camera.RotationMatrix());
         ASSERT_TRUE(r.ok()) << r.error().ToString();
@@ -74,9 +75,7 @@ TEST(TagYaw, GeneralFormExactAnywhereInTheImage) {
         EXPECT_NEAR(r->marker_tilt, 0.0, 1e-9);
         const Rigid3d truth = s.ViewFromMarker();
         EXPECT_LT((r->view.view_from_marker.translation - truth.translation).norm(), 1e-9);
-        EXPECT_LT(Eigen::AngleAxisd(r->view.view_from_marker.RotationMatrix().transpose() * truth.RotationMatrix())
-                      .angle(),
-                  1e-9);
+        EXPECT_LT(RotationAngleBetween(r->view.view_from_marker.RotationMatrix(), truth.RotationMatrix()), 1e-9);
         EXPECT_NEAR(r->view.column_norm_ratio, 1.0, 1e-9);
         if (dp != 0.0) {
           max_paper_error_off_centre =
@@ -92,7 +91,7 @@ TEST(TagYaw, GeneralFormExactAnywhereInTheImage) {
 TEST(TagYaw, PaperFormExactStraightDownEvenOffCentre) {
   for (double yaw_deg = -170; yaw_deg <= 180; yaw_deg += 20) {
     // Tag below the camera at tilt -90 deg; once centred, once 250 px off centre.
-    Scene s = CeilingScene(DegToRad(yaw_deg), {9.5, 7.2, 0.9});
+    TagScene s = CeilingScene(DegToRad(yaw_deg), {9.5, 7.2, 0.9});
     s.pan_tilt = {0.7, -kPi / 2};
     for (const Eigen::Vector3d& p : {Eigen::Vector3d(9.5, 7.2, 0.9), Eigen::Vector3d(10.2, 6.8, 0.9)}) {
       s.plant_from_marker.translation = p;
@@ -114,7 +113,7 @@ TEST(TagYaw, PaperFormDriftsAwayFromTheNadir) {
   const Eigen::Vector3d p = plant_from_camera.translation + dir * ((0.9 - 7.0) / dir.z());
   double max_paper_error = 0.0;
   for (double yaw_deg = -180; yaw_deg < 180; yaw_deg += 1.0) {
-    Scene s = CeilingScene(DegToRad(yaw_deg), p);
+    TagScene s = CeilingScene(DegToRad(yaw_deg), p);
     s.pan_tilt = {pan, theta - kPi / 2};
     const auto r = MarkerYawFromCorners(s.Corners(), s.Pixels(), s.k, s.pan_tilt, plant_from_camera.RotationMatrix());
     ASSERT_TRUE(r.ok());
@@ -128,7 +127,7 @@ TEST(TagYaw, PaperFormDriftsAwayFromTheNadir) {
 TEST(TagYaw, SignsForACameraLookingDown) {
   // Camera z down, no yaw: C x = plant x, C y = plant -y. At pan 0, tilt -90 the
   // view is Rz(pi/2): image right = C y = plant -y, image down = C -x = plant -x.
-  Scene s;
+  TagScene s;
   s.plant_from_camera = Rigid3d(Eigen::Matrix3d(RotX(kPi)), Eigen::Vector3d(5, 5, 7));
   s.plant_from_marker = Rigid3d(RotZ(DegToRad(30.0)), Eigen::Vector3d(5, 5, 0));
   s.pan_tilt = {0.0, -kPi / 2};
@@ -157,7 +156,7 @@ TEST(TagYaw, SignsForACameraLookingDown) {
 }
 
 TEST(TagYaw, ApriltagHomographyConvention) {
-  const Scene s = CeilingScene(DegToRad(40.0), {11.0, 8.0, 0.9});
+  const TagScene s = CeilingScene(DegToRad(40.0), {11.0, 8.0, 0.9});
   const Result<Eigen::Matrix3d> h_tag = EstimateHomography(s.Corners(), s.Pixels());
   ASSERT_TRUE(h_tag.ok());
   // What libapriltag would report: ideal (x, y) with y down the printed tag.
@@ -174,7 +173,7 @@ TEST(TagYaw, ApriltagHomographyConvention) {
 }
 
 TEST(TagYaw, DistortedPixelsAreUndistortedFirst) {
-  Scene s = CeilingScene(DegToRad(-65.0), {14.0, 3.0, 0.9}, 6.0, -3.0);
+  TagScene s = CeilingScene(DegToRad(-65.0), {14.0, 3.0, 0.9}, 6.0, -3.0);
   s.k.k1 = -0.05;
   s.k.k2 = 0.01;
   const auto r = MarkerYawFromCorners(s.Corners(), s.Pixels(), s.k, s.pan_tilt, s.plant_from_camera.RotationMatrix());
@@ -183,7 +182,7 @@ TEST(TagYaw, DistortedPixelsAreUndistortedFirst) {
 }
 
 TEST(TagYaw, DegenerateCornersAreErrors) {
-  const Scene s = CeilingScene(0.3, {11.0, 8.0, 0.9});
+  const TagScene s = CeilingScene(0.3, {11.0, 8.0, 0.9});
   auto pixels = s.Pixels();
   pixels[2] = 0.5 * (pixels[1] + pixels[3]);  // corner 2 on the diagonal 1-3... collinear with 1 and 3
   auto r = EstimateHomography(s.Corners(), pixels);

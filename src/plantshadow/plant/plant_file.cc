@@ -2,7 +2,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <charconv>
 #include <cmath>
 #include <map>
 #include <set>
@@ -10,6 +9,7 @@
 #include <utility>
 
 #include "plantshadow/core/atomic_file.h"
+#include "plantshadow/core/decimal.h"
 #include "plantshadow/core/yaml_reader.h"
 #include "plantshadow/core/units.h"
 
@@ -362,13 +362,7 @@ Plant ParseRoot(const Parser& p, const YAML::Node& doc) {
 // ---------------------------------------------------------------------------
 // Writing.
 
-// Shortest decimal that reads back to the same double.
-std::string Num(double v) {
-  char buf[64];
-  auto [ptr, ec] = std::to_chars(buf, buf + sizeof(buf), v);
-  PS_CHECK(ec == std::errc(), "to_chars failed");
-  return std::string(buf, ptr);
-}
+std::string Num(double v) { return ShortestDecimal(v); }
 std::string Deg(double rad) { return Num(RadToDeg(rad)); }
 
 void EmitXyz(YAML::Emitter& out, const Eigen::Vector3d& v) {

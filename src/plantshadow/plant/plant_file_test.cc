@@ -10,11 +10,13 @@
 
 #include "plantshadow/core/atomic_file.h"
 #include "plantshadow/core/units.h"
+#include "plantshadow/plant/plant_test_util.h"
 
 namespace plantshadow {
 namespace {
 
 using ::testing::HasSubstr;
+using plant_test::ReplaceOnce;
 
 // Line numbers matter: the tests below name them.
 constexpr const char* kBase = R"(name: Test plant
@@ -57,13 +59,6 @@ simulation:
     T1: {x: 5, y: 5, yaw_deg: 90}
     T2: {x: 15, y: 5, yaw_deg: 0}
 )";
-
-std::string Replace(std::string text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << "test bug: " << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
 
 // The parse error of `text`, or a failure.
 std::string ParseError(const std::string& text) {
@@ -175,7 +170,7 @@ TEST(PlantFile, EveryRuleRefusesWithFileLineAndField) {
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(std::string("replacing ") + c.from + " by " + c.to);
-    EXPECT_THAT(ParseError(Replace(kBase, c.from, c.to)), HasSubstr(c.message));
+    EXPECT_THAT(ParseError(ReplaceOnce(kBase, c.from, c.to)), HasSubstr(c.message));
   }
 }
 
@@ -208,7 +203,7 @@ TEST(PlantFile, EmptyAndNonMappingDocumentsAreRefused) {
 
 TEST(PlantFile, LandmarkFacingForms) {
   auto with = [](const std::string& facing) {
-    auto plant = ParsePlantYaml(Replace(kBase, "facing: wall, normal_yaw_deg: 0}", facing + "}"), "t.yaml");
+    auto plant = ParsePlantYaml(ReplaceOnce(kBase, "facing: wall, normal_yaw_deg: 0}", facing + "}"), "t.yaml");
     EXPECT_TRUE(plant.ok()) << plant.error().ToString();
     return plant.ok() ? plant->landmarks[0].plant_from_tag_rotation : Eigen::Matrix3d::Zero().eval();
   };
@@ -459,7 +454,7 @@ TEST(PlantFile, SaveAndLoadThroughAFile) {
 TEST(PlantFile, ModelUnitsByNameOrNumber) {
   const std::string model = "box: {size: [1, 1, 1], origin: [0, 0, 0]}";
   auto units = [&](const std::string& u) -> Result<Plant> {
-    return ParsePlantYaml(Replace(kBase, model, "model: {file: m.glb, units: " + u + ", up_axis: y}"), "t.yaml");
+    return ParsePlantYaml(ReplaceOnce(kBase, model, "model: {file: m.glb, units: " + u + ", up_axis: y}"), "t.yaml");
   };
   EXPECT_EQ(units("cm")->facilities[1].shape.units, 0.01);
   EXPECT_EQ(units("0.5")->facilities[1].shape.units, 0.5);
@@ -499,7 +494,7 @@ TEST(PlantFile, TagFamilies) {
   EXPECT_EQ(TagFamilyCodeCount("tagStandard52h13"), 48714);
   EXPECT_FALSE(TagFamilyCodeCount("tag36h10").has_value());
   // A small family's range is enforced.
-  EXPECT_THAT(ParseError(Replace(Replace(kBase, "tagStandard52h13", "tag16h5"), "tag_id: 11", "tag_id: 30")),
+  EXPECT_THAT(ParseError(ReplaceOnce(ReplaceOnce(kBase, "tagStandard52h13", "tag16h5"), "tag_id: 11", "tag_id: 30")),
               HasSubstr("t.yaml:29: facilities[1].tag_id: expected a tag id from 0 to 29 (the family's codes), got 30"));
 }
 

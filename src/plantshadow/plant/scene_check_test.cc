@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 
 #include "plantshadow/plant/plant_file.h"
+#include "plantshadow/plant/plant_test_util.h"
 
 namespace plantshadow {
 namespace {
 
 using ::testing::HasSubstr;
+using plant_test::ReplaceOnce;
 
 constexpr const char* kScene = R"(name: Scene
 hall: {length: 20, width: 10, height: 6, columns: [{id: C1, x: 10, y: 5, size: [0.4, 0.4]}]}
@@ -26,13 +28,6 @@ simulation:
     T1: {x: 5, y: 5, yaw_deg: 90}
     T2: {x: 15, y: 5, yaw_deg: 0}
 )";
-
-std::string Replace(std::string text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << "test bug: " << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
 
 std::string SceneError(const std::string& text) {
   auto plant = ParsePlantYaml(text, "s.yaml");
@@ -89,7 +84,7 @@ TEST(SceneCheck, EachRuleNamesTheElement) {
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(std::string("replacing ") + c.from + " by " + c.to);
-    EXPECT_THAT(SceneError(Replace(kScene, c.from, c.to)), HasSubstr(c.message));
+    EXPECT_THAT(SceneError(ReplaceOnce(kScene, c.from, c.to)), HasSubstr(c.message));
   }
 }
 

@@ -12,8 +12,6 @@
 namespace plantshadow {
 namespace {
 
-constexpr double kHalfPi = kPi / 2.0;
-
 struct LandmarkPrediction {
   const Landmark* landmark = nullptr;
   double theta = 0.0;  // polar angle from C's +z (down)

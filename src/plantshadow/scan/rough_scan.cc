@@ -10,8 +10,6 @@
 namespace plantshadow {
 namespace {
 
-constexpr double kHalfPi = kPi / 2.0;
-
 // What the plan knows of the plant without seeing it.
 struct PlanGeometry {
   Eigen::Vector3d camera;   // approximate camera centre

@@ -7,17 +7,15 @@
 
 #include "plantshadow/core/units.h"
 #include "plantshadow/plant/scenarios.h"
+#include "plantshadow/vision/detector_test_util.h"
 #include "plantshadow/watch/sim_cameras.h"
 
 namespace plantshadow {
 namespace {
 
-namespace fs = std::filesystem;
+using vision_test::SharedDetector;
 
-AprilTagDetector& Detector() {
-  static AprilTagDetector detector = std::move(AprilTagDetector::Create({}).value());
-  return detector;
-}
+namespace fs = std::filesystem;
 
 fs::path TempDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("ps_watch_" + name + "_" + std::to_string(::getpid()));
@@ -60,11 +58,12 @@ TEST_P(MovedAndRotated, VerificationPassFindsExactlyTheTwoChanges) {
   const fs::path dir = TempDir("moved_" + std::to_string(seed));
   auto db = HistoryDb::Open(dir / "h.sqlite", HistoryDb::Mode::kReadWrite);
   ASSERT_TRUE(db.ok()) << db.error().ToString();
-  auto cameras = SimCameraFactory(*plant, seed, {{"F2", 0.5, 0.0, 0.0, 0}, {"F4", 0.0, 0.0, DegToRad(10.0), 0}});
+  auto cameras =
+      SimCameraFactory(*plant, seed, {{"F2", 0.5, 0.0, 0.0, 0}, {"F4", 0.0, 0.0, DegToRad(10.0), 0}});
   ASSERT_TRUE(cameras.ok()) << cameras.error().ToString();
   WatchOptions options;
   options.every_s = 600;
-  auto loop = WatchLoop::Create(*plant, *yaml, *db, Detector(), *cameras, options);
+  auto loop = WatchLoop::Create(*plant, *yaml, *db, SharedDetector(), *cameras, options);
   ASSERT_TRUE(loop.ok()) << loop.error().ToString();
 
   auto first = (*loop)->RunPass();
@@ -121,7 +120,8 @@ TEST(WatchLoop, NothingMovedMeansNoChangeAndNoRewrite) {
   WatchOptions options;
   options.count = 2;
   options.out_dir = dir / "out";
-  auto loop = WatchLoop::Create(*plant, *ScenarioYaml("paper-line"), *db, Detector(), *cameras, options);
+  auto loop =
+      WatchLoop::Create(*plant, *ScenarioYaml("paper-line"), *db, SharedDetector(), *cameras, options);
   ASSERT_TRUE(loop.ok());
   std::vector<PassReport> passes;
   int errors = 0;
@@ -148,7 +148,8 @@ TEST(WatchLoop, NothingMovedMeansNoChangeAndNoRewrite) {
   ASSERT_TRUE(newest.ok() && oldest.ok());
   ASSERT_FALSE(oldest->exports.empty());
   ASSERT_EQ(newest->exports.size(), oldest->exports.size());
-  for (size_t i = 0; i < newest->exports.size(); ++i) EXPECT_EQ(newest->exports[i].sha256, oldest->exports[i].sha256);
+  for (size_t i = 0; i < newest->exports.size(); ++i)
+    EXPECT_EQ(newest->exports[i].sha256, oldest->exports[i].sha256);
   fs::remove_all(dir);
 }
 

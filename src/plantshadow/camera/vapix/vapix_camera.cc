@@ -1,17 +1,15 @@
 #include "plantshadow/camera/vapix/vapix_camera.h"
 
 #include <cmath>
-#include <numbers>
 
 #include <opencv2/imgcodecs.hpp>
 
 #include "plantshadow/camera/vapix/vapix_protocol.h"
 #include "plantshadow/core/log.h"
+#include "plantshadow/core/units.h"
 
 namespace plantshadow {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 double WrapDeg(double d) {
   d = std::fmod(d + 180.0, 360.0);
@@ -90,15 +88,15 @@ Status VapixCamera::WaitUntilIdle(double timeout_s) {
     if (!position.ok()) return position.error().WithContext("waiting for the camera to stop");
     const PtzPosition& p = *position;
     char buf[128];
-    std::snprintf(buf, sizeof(buf), "pan=%.4f tilt=%.4f zoom=%.0f", p.pan / kDeg, p.tilt / kDeg, p.zoom);
+    std::snprintf(buf, sizeof(buf), "pan=%.4f tilt=%.4f zoom=%.0f", RadToDeg(p.pan), RadToDeg(p.tilt), p.zoom);
     last = buf;
     if (previous && Same(*previous, p)) {
       ++unchanged;
       bool at_target = false;
       if (target_) {
         const double tol = options_.position_tolerance_deg;
-        at_target = std::abs(WrapDeg((p.pan - target_->pan) / kDeg)) <= tol &&
-                    std::abs((p.tilt - target_->tilt) / kDeg) <= tol &&
+        at_target = std::abs(WrapDeg(RadToDeg(p.pan - target_->pan))) <= tol &&
+                    std::abs(RadToDeg(p.tilt - target_->tilt)) <= tol &&
                     std::abs(p.zoom - std::clamp(std::round(target_->zoom), 1.0, 9999.0)) <= 1.0;
       }
       if (at_target || !target_ || unchanged + 1 >= options_.stall_polls) {

@@ -4,12 +4,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
+
+#include "plantshadow/core/units.h"
 
 namespace plantshadow {
 namespace {
-
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::string Trim(const std::string& s) {
   std::size_t a = 0, b = s.size();
@@ -44,7 +43,7 @@ std::string VapixMovePath(const PtzPosition& target, double speed_fraction) {
   char buf[256];
   const long zoom = std::clamp(std::lround(target.zoom), 1L, 9999L);
   std::snprintf(buf, sizeof(buf), "/axis-cgi/com/ptz.cgi?pan=%.4f&tilt=%.4f&zoom=%ld&speed=%d",
-                target.pan / kDeg, target.tilt / kDeg, zoom, VapixSpeed(speed_fraction));
+                RadToDeg(target.pan), RadToDeg(target.tilt), zoom, VapixSpeed(speed_fraction));
   return buf;
 }
 
@@ -92,7 +91,7 @@ Result<PtzPosition> ParseVapixPosition(const std::string& body) {
   if (!tilt.ok()) return tilt.error();
   auto zoom = Number(*kv, "zoom", what);
   if (!zoom.ok()) return zoom.error();
-  return PtzPosition{*pan * kDeg, *tilt * kDeg, *zoom};
+  return PtzPosition{DegToRad(*pan), DegToRad(*tilt), *zoom};
 }
 
 Result<PtzLimits> ParseVapixLimits(const std::string& body, const PtzLimits& defaults) {
@@ -111,11 +110,11 @@ Result<PtzLimits> ParseVapixLimits(const std::string& body, const PtzLimits& def
     return MakeError(ErrorCode::kProtocol, what + ": limits are not ordered (MinPan < MaxPan, MinTilt < MaxTilt, "
                                                   "MinZoom <= MaxZoom)");
   }
-  limits.min_pan = values[0] * kDeg;
-  limits.max_pan = values[1] * kDeg;
+  limits.min_pan = DegToRad(values[0]);
+  limits.max_pan = DegToRad(values[1]);
   limits.endless_pan = values[1] - values[0] >= 359.9;
-  limits.min_tilt = values[2] * kDeg;
-  limits.max_tilt = values[3] * kDeg;
+  limits.min_tilt = DegToRad(values[2]);
+  limits.max_tilt = DegToRad(values[3]);
   limits.min_zoom = values[4];
   limits.max_zoom = values[5];
   return limits;

@@ -17,18 +17,16 @@
 #include "plantshadow/core/units.h"
 #include "plantshadow/plant/scenarios.h"
 #include "plantshadow/server/emulator/camera_emulator.h"
+#include "plantshadow/vision/detector_test_util.h"
 
 namespace plantshadow {
 namespace {
 
-constexpr const char* kUser = "operator";
-constexpr const char* kPassword = "capture-pw-7";
-constexpr unsigned kSeed = 11;
+using vision_test::SharedDetector;
 
-AprilTagDetector& Detector() {
-  static AprilTagDetector detector = std::move(AprilTagDetector::Create({}).value());
-  return detector;
-}
+constexpr const char* kCaptureUser = "operator";
+constexpr const char* kCapturePassword = "capture-pw-7";
+constexpr unsigned kSeed = 11;
 
 Plant PaperLine() {
   Plant plant = LoadScenario("paper-line").value();
@@ -39,8 +37,8 @@ Plant PaperLine() {
 std::unique_ptr<CameraEmulator> Serve(PtzCamera& camera, CameraEmulatorOptions::Protocol protocol,
                                       CameraEmulatorOptions options = {}) {
   options.protocol = protocol;
-  options.user = kUser;
-  options.password = kPassword;
+  options.user = kCaptureUser;
+  options.password = kCapturePassword;
   options.time_scale = 0.005;
   auto emulator = CameraEmulator::Start(camera, options);
   PS_CHECK(emulator.ok(), emulator.ok() ? "" : emulator.error().ToString());
@@ -59,7 +57,7 @@ OpenCameraOptions FastDrivers() {
 }
 
 std::string Uri(const char* scheme, const CameraEmulator& emulator) {
-  return std::string(scheme) + "://" + kUser + "@127.0.0.1:" + std::to_string(emulator.port());
+  return std::string(scheme) + "://" + kCaptureUser + "@127.0.0.1:" + std::to_string(emulator.port());
 }
 
 // The virtual camera with each frame passed through the JPEG encoding the emulator
@@ -72,7 +70,9 @@ std::string Uri(const char* scheme, const CameraEmulator& emulator) {
 class JpegRoundTrip final : public PtzCamera {
  public:
   explicit JpegRoundTrip(std::unique_ptr<PtzCamera> camera) : camera_(std::move(camera)) {}
-  Status MoveAbsolute(const PtzPosition& target, double speed) override { return camera_->MoveAbsolute(target, speed); }
+  Status MoveAbsolute(const PtzPosition& target, double speed) override {
+    return camera_->MoveAbsolute(target, speed);
+  }
   Status WaitUntilIdle(double timeout_s) override { return camera_->WaitUntilIdle(timeout_s); }
   Result<PtzPosition> GetPosition() override { return camera_->GetPosition(); }
   Result<PtzLimits> GetLimits() override { return camera_->GetLimits(); }
@@ -80,7 +80,8 @@ class JpegRoundTrip final : public PtzCamera {
     auto frame = camera_->GrabFrame();
     if (!frame.ok()) return frame;
     std::vector<unsigned char> bytes;
-    PS_CHECK(cv::imencode(".jpg", frame->image, bytes, {cv::IMWRITE_JPEG_QUALITY, CameraEmulatorOptions{}.jpeg_quality}),
+    PS_CHECK(cv::imencode(".jpg", frame->image, bytes,
+                          {cv::IMWRITE_JPEG_QUALITY, CameraEmulatorOptions{}.jpeg_quality}),
              "JPEG encoding");
     frame->image = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
     return frame;
@@ -101,7 +102,7 @@ const CaptureResult& DirectCapture() {
     // The emulator takes one frame when it starts (its first stream frame): the
     // same here, so both virtual cameras have the same history.
     PS_CHECK(camera.GrabFrame().ok(), "sim frame");
-    auto capture = RunCapture(plant, camera, Detector(), {});
+    auto capture = RunCapture(plant, camera, SharedDetector(), {});
     PS_CHECK(capture.ok(), capture.ok() ? "" : capture.error().ToString());
     return *capture;
   }();
@@ -115,7 +116,8 @@ void ExpectSamePoses(const CaptureResult& a, const CaptureResult& b) {
     const auto& fb = b.solution.shadow.facilities[i];
     ASSERT_EQ(fa.id, fb.id);
     const double dxy = (fa.plant_from_facility.position - fb.plant_from_facility.position).head<2>().norm();
-    const double dyaw = std::abs(std::remainder(fa.plant_from_facility.yaw - fb.plant_from_facility.yaw, 2 * kPi));
+    const double dyaw =
+        std::abs(std::remainder(fa.plant_from_facility.yaw - fb.plant_from_facility.yaw, 2 * kPi));
     EXPECT_LT(dxy, 0.001) << fa.id;
     EXPECT_LT(RadToDeg(dyaw), 0.05) << fa.id;
     std::cout << fa.id << ": dxy " << dxy * 1000 << " mm, dyaw " << RadToDeg(dyaw) << " deg\n";
@@ -130,17 +132,17 @@ TEST_P(CaptureThroughEmulator, GivesTheSamePosesAsTheVirtualCameraDirectly) {
   auto served = SimPtzCamera::Create(plant);
   ASSERT_TRUE(served.ok());
   auto emulator = Serve(**served, GetParam());
-  ::setenv(kCameraPasswordEnv, kPassword, 1);
+  ::setenv(kCameraPasswordEnv, kCapturePassword, 1);
   const bool vapix = GetParam() == CameraEmulatorOptions::Protocol::kVapix;
   auto camera = OpenCamera(plant, Uri(vapix ? "vapix" : "onvif", *emulator), FastDrivers());
   ::unsetenv(kCameraPasswordEnv);
   ASSERT_TRUE(camera.ok()) << camera.error().ToString();
-  EXPECT_EQ((*camera)->Describe().find(kPassword), std::string::npos);
-  auto capture = RunCapture(plant, **camera, Detector(), {});
+  EXPECT_EQ((*camera)->Describe().find(kCapturePassword), std::string::npos);
+  auto capture = RunCapture(plant, **camera, SharedDetector(), {});
   ASSERT_TRUE(capture.ok()) << capture.error().ToString();
   EXPECT_EQ(capture->observations.clock, "wall");
   EXPECT_EQ(capture->observations.missing_tags, direct.observations.missing_tags);
-  EXPECT_EQ(ObservationsToJson(capture->observations).find(kPassword), std::string::npos);
+  EXPECT_EQ(ObservationsToJson(capture->observations).find(kCapturePassword), std::string::npos);
   ExpectSamePoses(direct, *capture);
 }
 
@@ -148,7 +150,8 @@ INSTANTIATE_TEST_SUITE_P(Protocols, CaptureThroughEmulator,
                          ::testing::Values(CameraEmulatorOptions::Protocol::kVapix,
                                            CameraEmulatorOptions::Protocol::kOnvif),
                          [](const auto& param_info) {
-                           return param_info.param == CameraEmulatorOptions::Protocol::kVapix ? "Vapix" : "Onvif";
+                           return param_info.param == CameraEmulatorOptions::Protocol::kVapix ? "Vapix"
+                                                                                              : "Onvif";
                          });
 
 // Every 7th request answered with HTTP 500 and the stream dropped every 20 frames:
@@ -165,11 +168,11 @@ TEST(CaptureThroughEmulatorWithFaults, RetriedFaultsDoNotChangeTheResult) {
   auto emulator = Serve(**served, CameraEmulatorOptions::Protocol::kVapix, faults);
   OpenCameraOptions drivers = FastDrivers();
   drivers.vapix.use_stream = true;  // the live-view reader runs and is dropped too
-  ::setenv(kCameraPasswordEnv, kPassword, 1);
+  ::setenv(kCameraPasswordEnv, kCapturePassword, 1);
   auto camera = OpenCamera(plant, Uri("vapix", *emulator), drivers);
   ::unsetenv(kCameraPasswordEnv);
   ASSERT_TRUE(camera.ok()) << camera.error().ToString();
-  auto capture = RunCapture(plant, **camera, Detector(), {});
+  auto capture = RunCapture(plant, **camera, SharedDetector(), {});
   ASSERT_TRUE(capture.ok()) << capture.error().ToString();
   EXPECT_GT(emulator->stats().injected_failures, 10);
   EXPECT_GT(emulator->stats().stream_drops, 0);
@@ -192,11 +195,11 @@ TEST(CaptureThroughEmulatorWithFaults, LaggingStreamDoesNotChangeTheResult) {
   auto emulator = Serve(**served, CameraEmulatorOptions::Protocol::kVapix, slow);
   OpenCameraOptions drivers = FastDrivers();
   drivers.vapix.use_stream = true;
-  ::setenv(kCameraPasswordEnv, kPassword, 1);
+  ::setenv(kCameraPasswordEnv, kCapturePassword, 1);
   auto camera = OpenCamera(plant, Uri("vapix", *emulator), drivers);
   ::unsetenv(kCameraPasswordEnv);
   ASSERT_TRUE(camera.ok()) << camera.error().ToString();
-  auto capture = RunCapture(plant, **camera, Detector(), {});
+  auto capture = RunCapture(plant, **camera, SharedDetector(), {});
   ASSERT_TRUE(capture.ok()) << capture.error().ToString();
   EXPECT_GT(emulator->stats().frames_streamed, 0) << "the stream ran during the capture";
   EXPECT_EQ(capture->observations.missing_tags, direct.observations.missing_tags);
