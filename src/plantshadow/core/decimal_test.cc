@@ -15,6 +15,8 @@ TEST(ShortestDecimal, WritesPlainLengthsWithoutTrailingDigits) {
   EXPECT_EQ(ShortestDecimal(-12.0), "-12");
   EXPECT_EQ(ShortestDecimal(0.0), "0");
   EXPECT_EQ(ShortestDecimal(10.502), "10.502");
+  EXPECT_EQ(ShortestDecimal(0.25), "0.25");
+  EXPECT_EQ(ShortestDecimal(0.00001), "1e-05");  // shorter than 0.00001
 }
 
 TEST(ShortestDecimal, ReadsBackToTheSameDouble) {

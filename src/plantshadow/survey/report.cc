@@ -18,6 +18,8 @@ std::optional<Accuracy> CompareWithTruth(const Shadow& shadow, const std::option
   double sum_xy2 = 0.0;
   double sum_yaw2 = 0.0;
   double sum_sigma = 0.0;
+  double sum_z_xy2 = 0.0, sum_z_yaw2 = 0.0;
+  int n_z_xy = 0, n_z_yaw = 0;
   for (const FacilityResult& f : shadow.facilities) {
     if (!f.found) continue;
     auto it = truth->plant_from_facility.find(f.id);
@@ -31,6 +33,17 @@ std::optional<Accuracy> CompareWithTruth(const Shadow& shadow, const std::option
     sum_xy2 += e.xy_error * e.xy_error;
     sum_yaw2 += e.yaw_error * e.yaw_error;
     sum_sigma += f.SigmaXy();
+    if (f.SigmaXy() > 0.0) {
+      const double z = e.xy_error / f.SigmaXy();
+      sum_z_xy2 += z * z;
+      ++n_z_xy;
+      if (z > 2.0) ++acc.beyond_2_sigma_xy;
+    }
+    if (f.SigmaYaw() > 0.0) {
+      const double z = e.yaw_error / f.SigmaYaw();
+      sum_z_yaw2 += z * z;
+      ++n_z_yaw;
+    }
     acc.facilities.push_back(e);
   }
   if (acc.facilities.empty()) return std::nullopt;
@@ -38,6 +51,8 @@ std::optional<Accuracy> CompareWithTruth(const Shadow& shadow, const std::option
   acc.rms_xy_error = std::sqrt(sum_xy2 / n);
   acc.rms_yaw_error = std::sqrt(sum_yaw2 / n);
   acc.mean_predicted_sigma_xy = sum_sigma / n;
+  if (n_z_xy > 0) acc.mean_normalised_xy_error2 = sum_z_xy2 / n_z_xy;
+  if (n_z_yaw > 0) acc.mean_normalised_yaw_error2 = sum_z_yaw2 / n_z_yaw;
   return acc;
 }
 
@@ -112,6 +127,9 @@ std::string ReportJson(const Plant& plant, const Observations& obs, const Shadow
                      {"max_abs_yaw_error_deg", RadToDeg(acc->max_abs_yaw_error)},
                      {"rms_yaw_error_deg", RadToDeg(acc->rms_yaw_error)},
                      {"mean_predicted_sigma_xy_mm", acc->mean_predicted_sigma_xy * 1e3},
+                     {"mean_normalised_xy_error_squared", acc->mean_normalised_xy_error2},
+                     {"mean_normalised_yaw_error_squared", acc->mean_normalised_yaw_error2},
+                     {"facilities_beyond_2_sigma_xy", acc->beyond_2_sigma_xy},
                      {"facilities_compared", acc->facilities.size()}};
   }
 

@@ -34,6 +34,12 @@ struct Accuracy {
   double max_abs_yaw_error = 0.0;         // radians
   double rms_yaw_error = 0.0;
   double mean_predicted_sigma_xy = 0.0;   // metres: mean sqrt(σx² + σy²)
+  // Whether the reported σ can be trusted: the mean of (error / σ)² over the
+  // facilities with σ > 0 is 1 when σ is the true spread, below 1 when it is
+  // conservative, above 1 when it promises more than the capture delivers.
+  double mean_normalised_xy_error2 = 0.0;   // (xy error / σ_xy)²
+  double mean_normalised_yaw_error2 = 0.0;  // (yaw error / σ_yaw)²
+  int beyond_2_sigma_xy = 0;                // facilities whose xy error exceeds 2 σ_xy
 };
 
 // Errors of the found facilities against `truth` (plant id -> true pose);
