@@ -40,6 +40,7 @@ struct Run {
   double max_xy_mm = 0;
   double max_yaw_deg = 0;
   double rms_xy_mm = 0;
+  double z_xy2 = 0;  // mean (xy error / reported σ_xy)²: 1 when σ is honest
   double rough_s = 0;
   double fine_s = 0;
   double total_s = 0;
@@ -131,6 +132,7 @@ Result<Run> Capture(const Plant& nominal, const Plant& truth, AprilTagDetector& 
   r.max_xy_mm = acc->max_xy_error * 1e3;
   r.max_yaw_deg = RadToDeg(acc->max_abs_yaw_error);
   r.rms_xy_mm = acc->rms_xy_error * 1e3;
+  r.z_xy2 = acc->mean_normalised_xy_error2;
   const Observations& o = capture->observations;
   r.rough_s = o.rough_scan_seconds;
   r.fine_s = o.fine_scan_seconds;
@@ -161,26 +163,28 @@ double Median(std::vector<double> v) {
 
 nlohmann::json Summarise(const std::string& name, const std::vector<Run>& runs) {
   if (runs.empty()) return {{"case", name}, {"seeds", 0}};
-  std::vector<double> xy, yaw, rms, rough, per, total, wall;
+  std::vector<double> xy, yaw, rms, z_xy2, rough, per, total, wall;
   for (const Run& r : runs) {
     xy.push_back(r.max_xy_mm);
     yaw.push_back(r.max_yaw_deg);
     rms.push_back(r.rms_xy_mm);
+    z_xy2.push_back(r.z_xy2);
     rough.push_back(r.rough_s);
     per.push_back(r.per_marker_s);
     total.push_back(r.total_s);
     wall.push_back(r.wall_s);
   }
   std::printf(
-      "%-28s seeds %2zu  max XY %6.1f mm  max |yaw| %5.2f deg  RMS XY %5.1f mm  rough %6.1f s  fine %5.2f "
-      "s/marker  total %7.1f s  (wall %5.1f s)\n",
-      name.c_str(), runs.size(), Median(xy), Median(yaw), Median(rms), Median(rough), Median(per),
+      "%-28s seeds %2zu  max XY %6.1f mm  max |yaw| %5.2f deg  RMS XY %5.1f mm  (err/sigma)^2 %5.2f  rough %6.1f "
+      "s  fine %5.2f s/marker  total %7.1f s  (wall %5.1f s)\n",
+      name.c_str(), runs.size(), Median(xy), Median(yaw), Median(rms), Median(z_xy2), Median(rough), Median(per),
       Median(total), Median(wall));
   return {{"case", name},
           {"seeds", runs.size()},
           {"max_xy_error_mm_median", Median(xy)},
           {"max_abs_yaw_error_deg_median", Median(yaw)},
           {"rms_xy_error_mm_median", Median(rms)},
+          {"mean_normalised_xy_error_squared_median", Median(z_xy2)},
           {"rough_scan_s_median", Median(rough)},
           {"fine_scan_per_marker_s_median", Median(per)},
           {"total_s_median", Median(total)},
