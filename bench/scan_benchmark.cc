@@ -137,11 +137,7 @@ Result<Run> Capture(const Plant& nominal, const Plant& truth, AprilTagDetector& 
   r.rough_s = o.rough_scan_seconds;
   r.fine_s = o.fine_scan_seconds;
   r.total_s = o.TotalSeconds();
-  // Per marker the fine scan observed, as report.json and the paper (Figure 15b) count it.
-  std::set<int> fine_tags;
-  for (const TagObservation& t : o.tags)
-    if (t.phase == "fine") fine_tags.insert(t.tag_id);
-  r.per_marker_s = fine_tags.empty() ? 0.0 : o.fine_scan_seconds / static_cast<double>(fine_tags.size());
+  r.per_marker_s = o.FineSecondsPerMarker();
   const std::set<int> hidden = HiddenAtTruth(truth);
   for (int id : o.missing_tags) {
     if (hidden.count(id)) {

@@ -51,10 +51,8 @@ std::string CaptureSummary(const Plant& plant, const CaptureResult& capture) {
     }
     out << "\n";
   }
-  std::set<int> fine;
-  for (const auto& t : obs.tags)
-    if (t.phase == "fine") fine.insert(t.tag_id);
-  const double per_marker = fine.empty() ? 0.0 : obs.fine_scan_seconds / static_cast<double>(fine.size());
+  const std::set<int> fine = obs.FineTagIds();
+  const double per_marker = obs.FineSecondsPerMarker();
   const int markers = static_cast<int>(plant.landmarks.size() + plant.facilities.size());
   out << "\n                        this capture        paper (Hermann et al. 2023)\n";
   if (acc) {

@@ -17,6 +17,18 @@ json PixelToJson(const Eigen::Vector2d& p) { return json::array({p.x(), p.y()});
 
 }  // namespace
 
+std::set<int> Observations::FineTagIds() const {
+  std::set<int> ids;
+  for (const TagObservation& t : tags)
+    if (t.phase == "fine") ids.insert(t.tag_id);
+  return ids;
+}
+
+double Observations::FineSecondsPerMarker() const {
+  const size_t markers = FineTagIds().size();
+  return markers == 0 ? 0.0 : fine_scan_seconds / static_cast<double>(markers);
+}
+
 std::string ObservationsToJson(const Observations& obs) {
   json j;
   j["format"] = "plantshadow-observations";

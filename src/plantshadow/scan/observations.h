@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,10 @@ struct Observations {
   std::vector<int> hidden_tags;
 
   double TotalSeconds() const { return rough_scan_seconds + fine_scan_seconds; }
+  // The tags with a fine observation: the markers the capture measured.
+  std::set<int> FineTagIds() const;
+  // Fine-scan time per measured marker, as the paper counts it (Figure 15b); 0 if none.
+  double FineSecondsPerMarker() const;
 };
 
 std::string ObservationsToJson(const Observations& obs);

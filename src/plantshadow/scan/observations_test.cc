@@ -1,5 +1,10 @@
 #include "plantshadow/scan/observations.h"
 
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "plantshadow/core/units.h"
@@ -55,6 +60,22 @@ TEST(Observations, JsonRoundTripIsExact) {
   EXPECT_EQ(back->unknown_tags, o.unknown_tags);
   EXPECT_EQ(back->seed, 7u);
   EXPECT_DOUBLE_EQ(back->TotalSeconds(), 43.75);
+}
+
+TEST(Observations, FineTagsAndTimePerMeasuredMarker) {
+  Observations o;
+  o.fine_scan_seconds = 12.0;
+  EXPECT_TRUE(o.FineTagIds().empty());
+  EXPECT_EQ(o.FineSecondsPerMarker(), 0.0);
+  for (const auto& [id, phase] : std::vector<std::pair<int, std::string>>{
+           {5, "rough"}, {7, "fine"}, {5, "fine"}, {7, "fine"}, {9, "rough"}}) {
+    TagObservation t;
+    t.tag_id = id;
+    t.phase = phase;
+    o.tags.push_back(t);
+  }
+  EXPECT_EQ(o.FineTagIds(), (std::set<int>{5, 7}));  // tag 7 twice, tag 9 only in the rough scan
+  EXPECT_DOUBLE_EQ(o.FineSecondsPerMarker(), 6.0);
 }
 
 TEST(Observations, ErrorsNameTheField) {

@@ -29,9 +29,7 @@ RoughHit HitFromSighting(const ScanContext& ctx, const TagObservation& s) {
 // Missing: the plant's tags without a fine observation; hidden: those of them
 // the plan says the camera cannot see.
 void UpdateMissingTags(const ScanContext& ctx, Observations* obs) {
-  std::set<int> seen;
-  for (const TagObservation& t : obs->tags)
-    if (t.phase == "fine") seen.insert(t.tag_id);
+  const std::set<int> seen = obs->FineTagIds();
   obs->missing_tags.clear();
   for (int id : ctx.ExpectedTags())
     if (!seen.count(id)) obs->missing_tags.push_back(id);

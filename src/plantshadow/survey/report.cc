@@ -32,15 +32,16 @@ std::optional<Accuracy> CompareWithTruth(const Shadow& shadow, const std::option
     acc.max_abs_yaw_error = std::max(acc.max_abs_yaw_error, std::abs(e.yaw_error));
     sum_xy2 += e.xy_error * e.xy_error;
     sum_yaw2 += e.yaw_error * e.yaw_error;
-    sum_sigma += f.SigmaXy();
-    if (f.SigmaXy() > 0.0) {
-      const double z = e.xy_error / f.SigmaXy();
+    const double sigma_xy = f.SigmaXy();
+    sum_sigma += sigma_xy;
+    if (sigma_xy > 0.0) {
+      const double z = e.xy_error / sigma_xy;
       sum_z_xy2 += z * z;
       ++n_z_xy;
       if (z > 2.0) ++acc.beyond_2_sigma_xy;
     }
-    if (f.SigmaYaw() > 0.0) {
-      const double z = e.yaw_error / f.SigmaYaw();
+    if (const double sigma_yaw = f.SigmaYaw(); sigma_yaw > 0.0) {
+      const double z = e.yaw_error / sigma_yaw;
       sum_z_yaw2 += z * z;
       ++n_z_yaw;
     }
@@ -133,13 +134,11 @@ std::string ReportJson(const Plant& plant, const Observations& obs, const Shadow
                      {"facilities_compared", acc->facilities.size()}};
   }
 
-  std::set<int> fine_tags;
-  for (const auto& t : obs.tags)
-    if (t.phase == "fine") fine_tags.insert(t.tag_id);
+  const std::set<int> fine_tags = obs.FineTagIds();
   const int markers = static_cast<int>(plant.landmarks.size() + plant.facilities.size());
   j["timing"] = {{"rough_scan_s", obs.rough_scan_seconds},
                  {"fine_scan_s", obs.fine_scan_seconds},
-                 {"fine_scan_per_marker_s", fine_tags.empty() ? 0.0 : obs.fine_scan_seconds / static_cast<double>(fine_tags.size())},
+                 {"fine_scan_per_marker_s", obs.FineSecondsPerMarker()},
                  {"total_s", obs.TotalSeconds()},
                  {"clock", obs.clock}};
   j["markers"] = {{"expected", markers},
