@@ -13,6 +13,7 @@
 
 #include "command.h"
 #include "plantshadow/camera/camera_uri.h"
+#include "plantshadow/core/listen_address.h"
 #include "plantshadow/camera/emulator/camera_emulator.h"
 #include "plantshadow/camera/emulator/personality.h"
 #include "plantshadow/camera/sim/sim_ptz_camera.h"
@@ -80,15 +81,10 @@ RunFn SetupCameraSim(CLI::App& sub) {
         args->protocol = personality->onvif ? "onvif" : "vapix";
       }
     }
-    const std::size_t colon = args->listen.rfind(':');
-    if (colon == std::string::npos) return Fail("--listen '" + args->listen + "': expected HOST:PORT");
-    options.host = args->listen.substr(0, colon);
-    if (options.host.size() > 2 && options.host.front() == '[') options.host = options.host.substr(1, options.host.size() - 2);
-    try {
-      options.port = std::stoi(args->listen.substr(colon + 1));
-    } catch (...) {
-      return Fail("--listen '" + args->listen + "': the port is not a number");
-    }
+    auto listen = ParseListenAddress(args->listen, "--listen");
+    if (!listen.ok()) return Fail(listen.error().message);
+    options.host = listen->host;
+    options.port = listen->port;
     options.time_scale = args->time_scale;
     options.latency_ms = args->latency_ms;
     options.drop_stream_after = args->drop_stream_after;

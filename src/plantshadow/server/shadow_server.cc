@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "plantshadow/core/atomic_file.h"
+#include "plantshadow/core/listen_address.h"
 #include "plantshadow/core/output_folder.h"
 #include "plantshadow/core/units.h"
 #include "plantshadow/history/change_detection.h"
@@ -45,23 +46,10 @@ Status ServeOptions::Check() const {
 }
 
 Status ParseListen(const std::string& text, ServeOptions* options) {
-  const auto colon = text.rfind(':');
-  if (colon == std::string::npos || colon == 0 || colon + 1 == text.size())
-    return MakeError(ErrorCode::kInvalidArgument, "--listen \"" + text + "\": expected HOST:PORT, e.g. 127.0.0.1:8080");
-  std::string host = text.substr(0, colon);
-  if (host.size() > 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
-  int port = 0;
-  try {
-    size_t used = 0;
-    port = std::stoi(text.substr(colon + 1), &used);
-    if (used != text.size() - colon - 1) throw std::invalid_argument("trailing");
-  } catch (const std::exception&) {
-    return MakeError(ErrorCode::kInvalidArgument, "--listen \"" + text + "\": the port is not a number");
-  }
-  if (port < 0 || port > 65535)
-    return MakeError(ErrorCode::kInvalidArgument, "--listen \"" + text + "\": the port must be in 0..65535");
-  options->host = host;
-  options->port = port;
+  auto address = ParseListenAddress(text, "--listen");
+  if (!address.ok()) return address.error();
+  options->host = address->host;
+  options->port = address->port;
   return Status::Ok();
 }
 
