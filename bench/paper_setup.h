@@ -82,15 +82,7 @@ struct ErrorModel {
   // Angular sigma of one reading: repeatability and the uniform readout
   // quantisation (q^2 / 12), radians.
   double ReadingSigma() const { return std::sqrt(repeatability_sigma * repeatability_sigma + readout_step * readout_step / 12.0); }
-  Intrinsics Camera() const {
-    Intrinsics k;
-    k.fx = k.fy = focal_px;
-    k.cx = 959.5;
-    k.cy = 539.5;
-    k.width = 1920;
-    k.height = 1080;
-    return k;
-  }
+  Intrinsics Camera() const { return Intrinsics::CentredPinhole(focal_px); }
 };
 
 struct FacilityTruth {

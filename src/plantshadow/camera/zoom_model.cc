@@ -21,13 +21,7 @@ Result<ZoomModel> ZoomModel::FromFieldOfView(int width, int height, double hfov_
     return MakeError(ErrorCode::kInvalidArgument, "zoom model: need min zoom < max zoom");
   ZoomModel m;
   for (auto [zoom, hfov] : {std::pair{min_zoom, hfov_wide_rad}, {max_zoom, hfov_tele_rad}}) {
-    Intrinsics k;
-    k.width = width;
-    k.height = height;
-    k.fx = k.fy = 0.5 * width / std::tan(0.5 * hfov);
-    k.cx = 0.5 * (width - 1);
-    k.cy = 0.5 * (height - 1);
-    m.rows_.push_back({zoom, k});
+    m.rows_.push_back({zoom, Intrinsics::CentredPinhole(0.5 * width / std::tan(0.5 * hfov), width, height)});
   }
   return m;
 }

@@ -23,6 +23,16 @@ Eigen::Matrix3d CameraFromViewRotation(const PanTilt& pt) {
   return RotZ(pt.pan) * RotY(PolarAngle(pt.tilt)) * RotZ(1.5707963267948966);
 }
 
+Intrinsics Intrinsics::CentredPinhole(double focal_px, int width, int height) {
+  Intrinsics k;
+  k.fx = k.fy = focal_px;
+  k.cx = 0.5 * (width - 1);
+  k.cy = 0.5 * (height - 1);
+  k.width = width;
+  k.height = height;
+  return k;
+}
+
 Status Intrinsics::Check() const {
   if (!(fx > 0.0) || !(fy > 0.0) || !std::isfinite(fx) || !std::isfinite(fy)) {
     return MakeError(ErrorCode::kInvalidArgument,

@@ -55,6 +55,10 @@ struct Intrinsics {
   int width = 0;
   int height = 0;
 
+  // An undistorted pinhole with square pixels and the principal point at the
+  // image centre, ((width - 1) / 2, (height - 1) / 2) in pixel-centre coordinates.
+  static Intrinsics CentredPinhole(double focal_px, int width = 1920, int height = 1080);
+
   Status Check() const;
 };
 

@@ -7,14 +7,20 @@
 namespace plantshadow {
 namespace {
 
-Intrinsics Hd(double f) {
-  Intrinsics k;
-  k.fx = k.fy = f;
-  k.cx = 959.5;
-  k.cy = 539.5;
-  k.width = 1920;
-  k.height = 1080;
-  return k;
+Intrinsics Hd(double f) { return Intrinsics::CentredPinhole(f); }
+
+TEST(Bearing, CentredPinholeHasItsPrincipalPointAtTheImageCentre) {
+  const Intrinsics k = Intrinsics::CentredPinhole(1234.0, 640, 481);
+  EXPECT_EQ(k.fx, 1234.0);
+  EXPECT_EQ(k.fy, 1234.0);
+  EXPECT_EQ(k.cx, 319.5);
+  EXPECT_EQ(k.cy, 240.0);
+  EXPECT_EQ(k.width, 640);
+  EXPECT_EQ(k.height, 481);
+  EXPECT_EQ(k.k1, 0.0);
+  EXPECT_TRUE(k.Check().ok());
+  // The centre pixel looks along the optical axis.
+  EXPECT_LT((ViewRayFromPixel(k, {319.5, 240.0}) - Eigen::Vector3d(0, 0, 1)).norm(), 1e-15);
 }
 
 TEST(Bearing, Eq3AtKnownAngles) {

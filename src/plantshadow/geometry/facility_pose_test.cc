@@ -72,12 +72,7 @@ TEST(FacilityPose, PaperPipelineEndToEndNoiseFree) {
   const Result<BasePlane> base = BasePlaneFromLandmarks(resection->plant_from_camera_sim3, landmarks);
   ASSERT_TRUE(base.ok());
 
-  Intrinsics k;
-  k.fx = k.fy = 2200.0;
-  k.cx = 959.5;
-  k.cy = 539.5;
-  k.width = 1920;
-  k.height = 1080;
+  const Intrinsics k = Intrinsics::CentredPinhole(2200.0);
   const double quad_edge = 0.06;
   for (const PlanarPose& plant_from_facility :
        {PlanarPose{{12.0, 9.0, 0.0}, DegToRad(35.0)}, PlanarPose{{3.0, 11.0, 0.0}, DegToRad(-120.0)}}) {

@@ -10,15 +10,7 @@ namespace {
 
 constexpr double kQuadEdge = 0.06;  // tagStandard52h13 at 100 mm: the 6-cell quad
 
-Intrinsics Hd(double f) {
-  Intrinsics k;
-  k.fx = k.fy = f;
-  k.cx = 959.5;
-  k.cy = 539.5;
-  k.width = 1920;
-  k.height = 1080;
-  return k;
-}
+Intrinsics Hd(double f) { return Intrinsics::CentredPinhole(f); }
 
 struct TagScene {
   Rigid3d plant_from_camera;

@@ -13,20 +13,7 @@
 namespace plantshadow {
 namespace {
 
-std::vector<LandmarkObservation> SceneLandmarks(const solve_test::SolveScene& s) {
-  std::vector<LandmarkObservation> out;
-  for (size_t i = 0; i < s.plant.landmarks.size(); ++i) {
-    LandmarkObservation l;
-    l.id = s.plant.landmarks[i].id;
-    l.tag_id = s.plant.landmarks[i].tag_id;
-    l.position_in_plant = s.plant.landmarks[i].position;
-    const TagObservation& t = s.observations.tags[i];
-    l.bearing_in_camera = TrueBearingOfPixel(s.observations.axis_correction, t.reported, t.intrinsics, t.centre);
-    l.sigma_pan = l.sigma_tilt = s.observations.angular_sigma;
-    out.push_back(l);
-  }
-  return out;
-}
+using solve_test::SceneLandmarks;
 
 TEST(AdjustedSolver, CameraStepIsTheAdjustedResection) {
   const auto s = solve_test::MakeSolveScene();

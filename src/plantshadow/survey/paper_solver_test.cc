@@ -14,23 +14,11 @@
 namespace plantshadow {
 namespace {
 
-std::vector<LandmarkObservation> PaperSceneLandmarks(const solve_test::SolveScene& s) {
-  std::vector<LandmarkObservation> out;
-  for (size_t i = 0; i < s.plant.landmarks.size(); ++i) {
-    LandmarkObservation l;
-    l.id = s.plant.landmarks[i].id;
-    l.position_in_plant = s.plant.landmarks[i].position;
-    const TagObservation& t = s.observations.tags[i];
-    l.bearing_in_camera = TrueBearingOfPixel(s.observations.axis_correction, t.reported, t.intrinsics, t.centre);
-    l.sigma_pan = l.sigma_tilt = s.observations.angular_sigma;
-    out.push_back(l);
-  }
-  return out;
-}
+using solve_test::SceneLandmarks;
 
 TEST(PaperSolver, CameraStepIsDonnerAndTheBasePlane) {
   const auto s = solve_test::MakeSolveScene();
-  const auto camera = SolvePaperCamera(PaperSceneLandmarks(s));
+  const auto camera = SolvePaperCamera(SceneLandmarks(s));
   ASSERT_TRUE(camera.ok()) << camera.error().ToString();
   EXPECT_LT((camera->resection.plant_from_camera.translation - s.plant_from_camera.translation).norm(), 1e-6);
   EXPECT_NEAR(camera->resection.plant_from_camera_sim3.scale, 1.0, 1e-7);
@@ -38,14 +26,14 @@ TEST(PaperSolver, CameraStepIsDonnerAndTheBasePlane) {
   EXPECT_GT(camera->base.normal_in_camera.z(), 1.0 - 1e-9);
   EXPECT_NEAR(camera->base.normal_in_camera.dot(camera->base.point_in_camera), 6.0, 1e-6);
   // Collinear landmarks do not fix the camera.
-  auto line = PaperSceneLandmarks(s);
+  auto line = SceneLandmarks(s);
   for (size_t i = 0; i < line.size(); ++i) line[i].position_in_plant = Eigen::Vector3d(1.0 + 3.0 * static_cast<double>(i), 2.0, 3.0);
   EXPECT_EQ(SolvePaperCamera(line).error().code, ErrorCode::kDegenerate);
 }
 
 TEST(PaperSolver, MarkerStepIsEq7To12AndEq18) {
   const auto s = solve_test::MakeSolveScene();
-  const auto camera = SolvePaperCamera(PaperSceneLandmarks(s));
+  const auto camera = SolvePaperCamera(SceneLandmarks(s));
   ASSERT_TRUE(camera.ok());
   const Eigen::Matrix3d r_pc = s.plant_from_camera.RotationMatrix();
   for (size_t k = 0; k < 3; ++k) {
@@ -64,7 +52,7 @@ TEST(PaperSolver, MarkerStepIsEq7To12AndEq18) {
 TEST(PaperSolver, TakesResidualsAndCovarianceFromTheAdjustedChain) {
   auto s = solve_test::MakeSolveScene();
   PaperSolver paper;
-  const auto landmarks = PaperSceneLandmarks(s);
+  const auto landmarks = SceneLandmarks(s);
   const auto solution = paper.SolveCamera(landmarks);
   const auto adjusted = SolveCameraAdjusted(landmarks);
   ASSERT_TRUE(solution.ok() && adjusted.ok());

@@ -147,15 +147,7 @@ TEST(SolveShadow, PaperMethodDropsTheLandmarkItReportsAsRejected) {
   // Donner over the four exact landmarks: the camera is exact; with the bumped
   // one it would be centimetres off (checked below with the paper's step alone).
   EXPECT_LT(CameraPositionError(solved->shadow, s), 1e-6);
-  std::vector<LandmarkObservation> all;
-  for (size_t i = 0; i < 5; ++i) {
-    LandmarkObservation l;
-    l.id = s.plant.landmarks[i].id;
-    l.position_in_plant = s.plant.landmarks[i].position;
-    const TagObservation& t = s.observations.tags[i];
-    l.bearing_in_camera = TrueBearingOfPixel(s.observations.axis_correction, t.reported, t.intrinsics, t.centre);
-    all.push_back(l);
-  }
+  const std::vector<LandmarkObservation> all = solve_test::SceneLandmarks(s);
   const auto with_bumped = SolvePaperCamera(all);
   ASSERT_TRUE(with_bumped.ok());
   EXPECT_GT((with_bumped->resection.plant_from_camera.translation - s.plant_from_camera.translation).norm(), 0.01);

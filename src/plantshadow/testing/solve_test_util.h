@@ -18,7 +18,9 @@
 #include "plantshadow/geometry/planar_pose.h"
 #include "plantshadow/geometry/rigid3.h"
 #include "plantshadow/geometry/tag_yaw.h"
+#include "plantshadow/geometry/adjusted_resection.h"
 #include "plantshadow/model/observations.h"
+#include "plantshadow/model/view_geometry.h"
 #include "plantshadow/plant/plant.h"
 
 namespace plantshadow::solve_test {
@@ -31,15 +33,7 @@ struct SolveScene {
   Observations observations;                      // one fine sighting of every tag, noise-free
 };
 
-inline Intrinsics SceneIntrinsics() {
-  Intrinsics k;
-  k.fx = k.fy = 8000.0;
-  k.cx = 959.5;
-  k.cy = 539.5;
-  k.width = 1920;
-  k.height = 1080;
-  return k;
-}
+inline Intrinsics SceneIntrinsics() { return Intrinsics::CentredPinhole(8000.0); }
 
 // The sighting of a tag whose centre is `centre` and whose corners (libapriltag
 // order) are `corners`, all in the plant, from a view aimed at `aim` (a plant point)
@@ -136,6 +130,23 @@ inline SolveScene MakeSolveScene() {
                                FaceUpCorners(marker.position, marker.yaw, quad), marker.position));
   }
   return s;
+}
+
+// The landmark sightings of `s` (the first plant.landmarks.size() tags) as the
+// solvers take them: each landmark's surveyed position and true bearing.
+inline std::vector<LandmarkObservation> SceneLandmarks(const SolveScene& s) {
+  std::vector<LandmarkObservation> out;
+  for (size_t i = 0; i < s.plant.landmarks.size(); ++i) {
+    LandmarkObservation l;
+    l.id = s.plant.landmarks[i].id;
+    l.tag_id = s.plant.landmarks[i].tag_id;
+    l.position_in_plant = s.plant.landmarks[i].position;
+    const TagObservation& t = s.observations.tags[i];
+    l.bearing_in_camera = TrueBearingOfPixel(s.observations.axis_correction, t.reported, t.intrinsics, t.centre);
+    l.sigma_pan = l.sigma_tilt = s.observations.angular_sigma;
+    out.push_back(l);
+  }
+  return out;
 }
 
 }  // namespace plantshadow::solve_test
