@@ -66,20 +66,37 @@ TEST(GltfModelTest, KhronosValidatorReportsNoErrorsOrWarnings) {
   ExpectValidGlb(dir / "layout.glb");
 }
 
-TEST(GltfModelTest, HoldsFacilitiesAtTheirPosesWithIdsInExtras) {
+// The small plant's GLB and its JSON chunk (GLB: a 12-byte header "glTF",
+// then the JSON chunk's length, type and text, then the BIN chunk).
+struct SmallPlantGlb {
   Plant plant;
   Shadow shadow;
-  testing::SmallPlant(&plant, &shadow);
-  auto meshes = FacilityMeshes::Load(plant, testing::ModelsDir());
-  ASSERT_TRUE(meshes.ok()) << meshes.error().ToString();
-  auto glb = RenderGlb(plant, shadow, *meshes, GltfOptions());
-  ASSERT_TRUE(glb.ok());
-  // GLB: 12-byte header "glTF", then the JSON chunk.
-  ASSERT_GT(glb->size(), 20u);
-  EXPECT_EQ(glb->substr(0, 4), "glTF");
+  std::string glb;
   std::uint32_t json_len = 0;
-  std::memcpy(&json_len, glb->data() + 12, 4);
-  const auto gltf = nlohmann::json::parse(glb->substr(20, json_len));
+  nlohmann::json gltf;
+};
+
+SmallPlantGlb RenderSmallPlantGlb() {
+  SmallPlantGlb out;
+  testing::SmallPlant(&out.plant, &out.shadow);
+  auto meshes = FacilityMeshes::Load(out.plant, testing::ModelsDir());
+  EXPECT_TRUE(meshes.ok()) << meshes.error().ToString();
+  if (!meshes.ok()) return out;
+  auto glb = RenderGlb(out.plant, out.shadow, *meshes, GltfOptions());
+  EXPECT_TRUE(glb.ok());
+  if (!glb.ok() || glb->size() <= 20) return out;
+  out.glb = *glb;
+  std::memcpy(&out.json_len, out.glb.data() + 12, 4);
+  out.gltf = nlohmann::json::parse(out.glb.substr(20, out.json_len));
+  return out;
+}
+
+TEST(GltfModelTest, HoldsFacilitiesAtTheirPosesWithIdsInExtras) {
+  const SmallPlantGlb r = RenderSmallPlantGlb();
+  ASSERT_FALSE(r.glb.empty());
+  EXPECT_EQ(r.glb.substr(0, 4), "glTF");
+  const Shadow& shadow = r.shadow;
+  const auto& gltf = r.gltf;
   const auto& nodes = gltf["nodes"];
   int facilities = 0;
   for (const auto& n : nodes) {
@@ -105,17 +122,10 @@ TEST(GltfModelTest, HoldsFacilitiesAtTheirPosesWithIdsInExtras) {
 // "machine") keeps 24 vertices whose normals are the 6 axis directions:
 // flat-shaded boxes stay flat.
 TEST(GltfModelTest, EveryMeshHasNormalsAndBoxesStayFlat) {
-  Plant plant;
-  Shadow shadow;
-  testing::SmallPlant(&plant, &shadow);
-  auto meshes = FacilityMeshes::Load(plant, testing::ModelsDir());
-  ASSERT_TRUE(meshes.ok()) << meshes.error().ToString();
-  auto glb = RenderGlb(plant, shadow, *meshes, GltfOptions());
-  ASSERT_TRUE(glb.ok());
-  std::uint32_t json_len = 0;
-  std::memcpy(&json_len, glb->data() + 12, 4);
-  const auto gltf = nlohmann::json::parse(glb->substr(20, json_len));
-  const char* bin = glb->data() + 20 + json_len + 8;  // BIN chunk payload
+  const SmallPlantGlb r = RenderSmallPlantGlb();
+  ASSERT_FALSE(r.glb.empty());
+  const auto& gltf = r.gltf;
+  const char* bin = r.glb.data() + 20 + r.json_len + 8;  // BIN chunk payload
   int box_meshes = 0;
   for (const auto& mesh : gltf["meshes"]) {
     for (const auto& prim : mesh["primitives"]) {
