@@ -29,13 +29,16 @@ class Mutator {
   size_t Below(size_t n) { return n == 0 ? 0 : std::uniform_int_distribution<size_t>(0, n - 1)(rng_); }
 
   void Edit(std::string& s) {
+    using namespace std::string_literals;
     static const std::vector<std::string> kTokens = {
         "1e999", "-1e999", "1e30", "-1e30", "nan", ".nan", "inf", "null", "true", "[]", "{}", "\"\"", "''",
         "18446744073709551616", "-9223372036854775809", "4294967296", "0x1F", "-0", "1e-400", "\\u0000",
         "\\ud800", "\xff\xfe", "<!--", "]]>", "<![CDATA[", "&amp;", "&#0;", "%s%n", "\r\n\r\n", "\r\n", ":", "---",
         "*a", "&a", "!!binary", "? ", "- ", "\t", ",,,,", "\"", "{", "}", "[", "]", "<", ">", "/", "\\",
         std::string(1000, 'A'), std::string(300, '['), std::string(300, '{'), std::string(64, '9')};
-    static const std::string kBytes = std::string("\0\xff\"{}[]:,\n-9.e'\\<>&=#%\r ", 26);
+    // The ""s literal keeps the leading NUL and has exactly its 24 bytes (a
+    // length given by hand once read past the literal's end: ASan found it).
+    static const std::string kBytes = "\0\xff\"{}[]:,\n-9.e'\\<>&=#%\r "s;
     const size_t n = s.size();
     switch (Below(7)) {
       case 0:  // flip a bit
