@@ -194,6 +194,54 @@ struct Tally {
 
 double Pct(int a, int b) { return b > 0 ? 100.0 * a / b : 100.0; }
 
+double MedianOf(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// --diagnose: where the speed, transport and utilisation errors come from.
+void Diagnose(const std::string& name, const std::vector<TransportMatch>& m,
+              const std::vector<UtilisationMatch>& util) {
+  std::vector<double> start, end, length, duration;
+  int hops = 0, ok = 0, ok_true_time = 0, ok_true_length = 0, len_ok = 0, dur_ok = 0, late2 = 0, start2 = 0, end2 = 0;
+  for (const TransportMatch& x : m) {
+    const bool late = std::abs(x.found_duration - x.true_duration) > 2.0;
+    late2 += late;
+    start2 += late && std::abs(x.start_error) > 1.0;
+    end2 += late && std::abs(x.end_error) > 1.0;
+    if (x.true_length < 5.0 || !x.speed_known) continue;
+    ++hops;
+    start.push_back(x.start_error);
+    end.push_back(x.end_error);
+    length.push_back(x.found_length / x.true_length - 1.0);
+    duration.push_back(x.found_duration / x.true_duration - 1.0);
+    ok += std::abs(x.found_speed / x.true_speed - 1.0) <= 0.05;
+    ok_true_time += std::abs(x.found_length / x.true_duration / x.true_speed - 1.0) <= 0.05;
+    ok_true_length += std::abs(x.true_length / x.found_duration / x.true_speed - 1.0) <= 0.05;
+    len_ok += std::abs(length.back()) <= 0.025;
+    dur_ok += std::abs(duration.back()) <= 0.025;
+  }
+  std::vector<double> abs_start, abs_end, abs_len;
+  for (double v : start) abs_start.push_back(std::abs(v));
+  for (double v : end) abs_end.push_back(std::abs(v));
+  for (double v : length) abs_len.push_back(std::abs(v));
+  std::printf("    [%s] hops >= 5 m with a speed: %d; speed ok %d; ok with the true times %d, with the true length %d\n",
+              name.c_str(), hops, ok, ok_true_time, ok_true_length);
+  std::printf("      start error median %+.2f s (|.| %.2f), end %+.2f s (|.| %.2f); length %+.2f %% (|.| %.2f %%), "
+              "length within 2.5 %%: %d, duration within 2.5 %%: %d\n",
+              MedianOf(start), MedianOf(abs_start), MedianOf(end), MedianOf(abs_end), 100.0 * MedianOf(length),
+              100.0 * MedianOf(abs_len), len_ok, dur_ok);
+  std::printf("      transports > 2 s off: %d (start > 1 s off: %d, end > 1 s off: %d)\n", late2, start2, end2);
+  for (const UtilisationMatch& u : util) {
+    if (std::abs(u.found - u.truth) > 0.02) {
+      std::printf("      utilisation %s: %.1f %% found (%d visits), %.1f %% true (%d visits)\n", u.id.c_str(),
+                  100.0 * u.found, u.found_visits, 100.0 * u.truth, u.true_visits);
+    }
+  }
+}
+bool g_diagnose = false;
+
 SimulatedTrace MakeTrace(const FlowLayout& layout, const Condition& c, unsigned seed) {
   if (c.kinematic) {
     KinematicOptions k;
@@ -232,6 +280,7 @@ std::string g_ideal_model = "constant";
 
 Tally RunCondition(const FlowLayout& layout, const Condition& c, int seeds, int list) {
   Tally t;
+  std::vector<TransportMatch> matches;
   for (int seed = 1; seed <= seeds; ++seed) {
     const SimulatedTrace sim = MakeTrace(layout, c, static_cast<unsigned>(seed));
     const std::string csv = SimulatedTraceToCsv(sim, false);
@@ -260,10 +309,13 @@ Tally RunCondition(const FlowLayout& layout, const Condition& c, int seeds, int 
     t.truncated += r.true_truncated;
     t.truncated_flagged += r.truncation_found;
     t.worst_util = std::max(t.worst_util, r.worst_utilisation_error);
+    matches.insert(matches.end(), r.transport_matches.begin(), r.transport_matches.end());
+    if (g_diagnose) Diagnose(c.name + " seed " + std::to_string(seed), {}, r.utilisation);
     for (int i = 0; i < list && i < static_cast<int>(r.problems.size()); ++i) {
       std::printf("    [%s seed %d] %s\n", c.name.c_str(), seed, r.problems[static_cast<size_t>(i)].c_str());
     }
   }
+  if (g_diagnose) Diagnose(c.name, matches, {});
   return t;
 }
 
@@ -407,6 +459,7 @@ int main(int argc, char** argv) {
   app.add_option("--seeds", seeds, "Seeds per real condition")->capture_default_str();
   app.add_option("--list", list, "Print the first N problems per run");
   app.add_option("--json", json_path, "Write the figures as JSON");
+  app.add_flag("--diagnose", g_diagnose, "Print where the speed, transport and utilisation errors come from");
   bool no_whole = false, no_refine = false, asymmetric = false;
   std::string distance = "stations", real_model = "real";
   app.add_option("--real-model", real_model, "Motion model of the real runs: real or constant")->capture_default_str();

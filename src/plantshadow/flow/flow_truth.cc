@@ -73,9 +73,9 @@ double UnionLength(std::vector<std::pair<double, double>> iv) {
   return std::isfinite(b) ? busy + b - a : busy;
 }
 
-double WorstUtilisationError(const FlowResult& flow, const FlowTruth& truth) {
+std::vector<UtilisationMatch> UtilisationOf(const FlowResult& flow, const FlowTruth& truth) {
   const double span = flow.Span();
-  if (!(span > 0.0)) return 0.0;
+  if (!(span > 0.0)) return {};
   // A true visit counts while its tag reported (a truncated first or last visit
   // is busy only from the tag's first sample: nothing else can be seen).
   std::map<std::string, std::pair<double, double>> seen;
@@ -87,13 +87,15 @@ double WorstUtilisationError(const FlowResult& flow, const FlowTruth& truth) {
     const double a = std::max(v.start, it->second.first), b = std::min(v.end, it->second.second);
     if (b > a) busy[v.facility_id].emplace_back(a, b);
   }
-  double worst = 0.0;
+  std::map<std::string, int> true_visits;
+  for (const TrueVisit& v : truth.visits) ++true_visits[v.facility_id];
+  std::vector<UtilisationMatch> out;
   for (const FacilityFlow& f : flow.facilities) {
     const auto it = busy.find(f.id);
     const double truth_u = it == busy.end() ? 0.0 : UnionLength(it->second) / span;
-    worst = std::max(worst, std::abs(f.utilisation - truth_u));
+    out.push_back({f.id, f.utilisation, truth_u, f.visits, true_visits[f.id]});
   }
-  return worst;
+  return out;
 }
 
 }  // namespace
@@ -212,6 +214,9 @@ TruthComparison CompareWithTruth(const FlowResult& flow, const FlowTruth& truth,
       if (t == nullptr) continue;
       const Transport& x = p.transports[k];
       ++c.matched_transports;
+      c.transport_matches.push_back({p.tag + " " + t->from_id + "->" + t->to_id, x.start - t->start, x.end - t->end,
+                                     t->end - t->start, x.Duration(), t->length, x.path_length, t->speed, x.speed,
+                                     x.speed_known});
       const double e = std::abs(x.Duration() - (t->end - t->start));
       c.worst_transport_error = std::max(c.worst_transport_error, e);
       const std::string name = p.tag + " " + t->from_id + "->" + t->to_id;
@@ -233,7 +238,10 @@ TruthComparison CompareWithTruth(const FlowResult& flow, const FlowTruth& truth,
     }
   }
   c.matched_visits = matched_true;
-  c.worst_utilisation_error = WorstUtilisationError(flow, truth);
+  c.utilisation = UtilisationOf(flow, truth);
+  for (const UtilisationMatch& u : c.utilisation) {
+    c.worst_utilisation_error = std::max(c.worst_utilisation_error, std::abs(u.found - u.truth));
+  }
   c.missing_visits = c.true_visits - matched_true;
   if (c.missing_visits > 0) Note(&c, std::to_string(c.missing_visits) + " true visits not found");
   if (c.matched_transports < c.true_transports) {

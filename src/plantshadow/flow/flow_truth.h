@@ -50,6 +50,24 @@ struct TruthTolerances {
   double long_hop_m = 5.0;
 };
 
+// One matched transport against its truth (for diagnosis: which part of the
+// speed is off, the times or the length).
+struct TransportMatch {
+  std::string name;                       // "P001 RC1->CH1"
+  double start_error = 0.0, end_error = 0.0;  // s, found - true
+  double true_duration = 0.0, found_duration = 0.0;
+  double true_length = 0.0, found_length = 0.0;  // m, found = path_length
+  double true_speed = 0.0, found_speed = 0.0;    // m/s
+  bool speed_known = false;
+};
+
+// One facility's utilisation, found and true (fractions of the trace span).
+struct UtilisationMatch {
+  std::string id;
+  double found = 0.0, truth = 0.0;
+  int found_visits = 0, true_visits = 0;
+};
+
 struct TruthComparison {
   int true_visits = 0, found_visits = 0, matched_visits = 0, missing_visits = 0, invented_visits = 0;
   int true_transports = 0, matched_transports = 0;
@@ -64,6 +82,8 @@ struct TruthComparison {
   int true_truncated = 0, truncation_found = 0, truncation_missed = 0;
   double worst_utilisation_error = 0.0;  // fraction (0.01 = 1 percentage point)
   std::vector<std::string> problems;   // the first few, for people
+  std::vector<TransportMatch> transport_matches;   // every matched transport
+  std::vector<UtilisationMatch> utilisation;       // per facility of the flow result
 
   bool Ok() const {
     return missing_visits == 0 && invented_visits == 0 && matched_transports == true_transports && dwell_over == 0 &&

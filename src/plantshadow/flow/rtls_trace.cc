@@ -328,94 +328,124 @@ std::string FormatIsoTimestamp(double t) {
   return buf;
 }
 
+namespace {
+
+// A CSV trace read line by line: the header names the columns, every later row
+// is a sample or a malformed row for the TraceBuilder. Feeding lines one at a
+// time lets a file be read in pieces (LoadRtlsTrace) as well as from memory.
+class CsvTraceReader {
+ public:
+  CsvTraceReader(const std::string& source, const RtlsImportOptions& options)
+      : source_(source), options_(options), builder_(source, options) {}
+
+  // One line without its '\n' (a trailing '\r' is dropped). Errors: a header
+  // that cannot be read (the import stops there).
+  Status AddLine(std::string_view line) {
+    ++line_no_;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (Trim(line).empty() || line.front() == '#') return Status::Ok();
+    if (!SplitCsvLine(line, options_.delimiter, &fields_, &scratch_)) {
+      if (!have_header_) return MakeError(ErrorCode::kParse, Where(": header: unbalanced quotes"));
+      builder_.Malformed("line " + std::to_string(line_no_), "unbalanced quotes");
+      return Status::Ok();
+    }
+    if (!have_header_) return ReadHeader();
+    AddRow("line " + std::to_string(line_no_));
+    return Status::Ok();
+  }
+
+  Result<RtlsTrace> Finish() {
+    if (!have_header_) return MakeError(ErrorCode::kParse, source_ + ": empty trace: no header row");
+    return builder_.Finish();
+  }
+
+ private:
+  std::string Where(const std::string& what) const { return source_ + ":" + std::to_string(line_no_) + what; }
+
+  // The header row: the four columns by name (the first of each name), all required.
+  Status ReadHeader() {
+    have_header_ = true;
+    const CsvColumns& names = options_.columns;
+    for (size_t i = 0; i < fields_.size(); ++i) {
+      const std::string_view name = Trim(fields_[i]);
+      const int ii = static_cast<int>(i);
+      if (name == names.tag && col_tag_ < 0) col_tag_ = ii;
+      if (name == names.time && col_time_ < 0) col_time_ = ii;
+      if (name == names.x && col_x_ < 0) col_x_ = ii;
+      if (name == names.y && col_y_ < 0) col_y_ = ii;
+    }
+    std::string missing;
+    const auto need = [&](int col, const std::string& name, const char* role) {
+      if (col < 0) missing += std::string(missing.empty() ? "" : ", ") + role + " column '" + name + "'";
+    };
+    need(col_tag_, names.tag, "tag");
+    need(col_time_, names.time, "time");
+    need(col_x_, names.x, "x");
+    need(col_y_, names.y, "y");
+    if (!missing.empty()) {
+      std::string header;
+      for (const auto& f : fields_) header += (header.empty() ? "" : ",") + std::string(Trim(f));
+      return MakeError(ErrorCode::kParse, Where(": header: missing " + missing + " (the header has: " + header +
+                                                "; name the columns with --columns tag=..,time=..,x=..,y=..)"));
+    }
+    header_fields_ = fields_.size();
+    return Status::Ok();
+  }
+
+  std::string_view Field(int col) const { return fields_[static_cast<size_t>(col)]; }
+
+  // A data row: a sample, or a malformed row naming the field that is wrong.
+  void AddRow(const std::string& where) {
+    const CsvColumns& names = options_.columns;
+    // Every row has the header's field count: an extra or missing field would shift the columns.
+    if (fields_.size() != header_fields_) {
+      return builder_.Malformed(where, "expected " + std::to_string(header_fields_) + " fields as in the header, got " +
+                                           std::to_string(fields_.size()));
+    }
+    const std::string_view tag = Trim(Field(col_tag_));
+    if (tag.empty()) return builder_.Malformed(where, "column " + names.tag + ": empty tag id");
+    const Result<double> t = ParseRtlsTimestamp(Field(col_time_));
+    if (!t.ok()) return builder_.Malformed(where, "column " + names.time + ": " + t.error().message);
+    if (const std::string bad_time = CheckTime(*t); !bad_time.empty()) {
+      return builder_.Malformed(where, "column " + names.time + ": " + bad_time);
+    }
+    double x = 0.0, y = 0.0;
+    if (!ParseDouble(Field(col_x_), &x)) {
+      return builder_.Malformed(where, "column " + names.x + ": expected a finite number in metres, got " +
+                                           Quote(Field(col_x_)));
+    }
+    if (!ParseDouble(Field(col_y_), &y)) {
+      return builder_.Malformed(where, "column " + names.y + ": expected a finite number in metres, got " +
+                                           Quote(Field(col_y_)));
+    }
+    builder_.Add(tag, *t, x, y);
+  }
+
+  const std::string source_;
+  const RtlsImportOptions& options_;
+  TraceBuilder builder_;
+  std::vector<std::string_view> fields_;
+  std::vector<std::string> scratch_;
+  int col_tag_ = -1, col_time_ = -1, col_x_ = -1, col_y_ = -1;
+  size_t header_fields_ = 0;
+  bool have_header_ = false;
+  int64_t line_no_ = 0;
+};
+
+}  // namespace
+
 Result<RtlsTrace> ParseRtlsCsv(std::string_view text, const std::string& source, const RtlsImportOptions& options) {
   PS_RETURN_IF_ERROR(options.Check());
-  TraceBuilder builder(source, options);
-  std::vector<std::string_view> fields;
-  std::vector<std::string> scratch;
-  int col_tag = -1, col_time = -1, col_x = -1, col_y = -1;
-  size_t header_fields = 0;
-  bool have_header = false;
-  int64_t line_no = 0;
+  CsvTraceReader reader(source, options);
   size_t pos = 0;
   if (text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") pos = 3;  // UTF-8 byte order mark
   while (pos < text.size()) {
     size_t end = text.find('\n', pos);
     if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(pos, end - pos);
+    PS_RETURN_IF_ERROR(reader.AddLine(text.substr(pos, end - pos)));
     pos = end + 1;
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    if (Trim(line).empty() || line.front() == '#') continue;
-    const std::string where = "line " + std::to_string(line_no);
-    if (!SplitCsvLine(line, options.delimiter, &fields, &scratch)) {
-      if (!have_header) return MakeError(ErrorCode::kParse, source + ":" + std::to_string(line_no) + ": header: unbalanced quotes");
-      builder.Malformed(where, "unbalanced quotes");
-      continue;
-    }
-    if (!have_header) {
-      have_header = true;
-      for (size_t i = 0; i < fields.size(); ++i) {
-        const std::string_view name = Trim(fields[i]);
-        const int ii = static_cast<int>(i);
-        if (name == options.columns.tag && col_tag < 0) col_tag = ii;
-        if (name == options.columns.time && col_time < 0) col_time = ii;
-        if (name == options.columns.x && col_x < 0) col_x = ii;
-        if (name == options.columns.y && col_y < 0) col_y = ii;
-      }
-      std::string missing;
-      const auto need = [&](int col, const std::string& name, const char* role) {
-        if (col < 0) missing += std::string(missing.empty() ? "" : ", ") + role + " column '" + name + "'";
-      };
-      need(col_tag, options.columns.tag, "tag");
-      need(col_time, options.columns.time, "time");
-      need(col_x, options.columns.x, "x");
-      need(col_y, options.columns.y, "y");
-      if (!missing.empty()) {
-        std::string header;
-        for (const auto& f : fields) header += (header.empty() ? "" : ",") + std::string(Trim(f));
-        return MakeError(ErrorCode::kParse, source + ":" + std::to_string(line_no) + ": header: missing " + missing +
-                                                " (the header has: " + header +
-                                                "; name the columns with --columns tag=..,time=..,x=..,y=..)");
-      }
-      header_fields = fields.size();
-      continue;
-    }
-    // Every row has the header's field count: an extra or missing field would shift the columns.
-    if (fields.size() != header_fields) {
-      builder.Malformed(where, "expected " + std::to_string(header_fields) + " fields as in the header, got " +
-                                   std::to_string(fields.size()));
-      continue;
-    }
-    const std::string_view tag = Trim(fields[static_cast<size_t>(col_tag)]);
-    if (tag.empty()) {
-      builder.Malformed(where, "column " + options.columns.tag + ": empty tag id");
-      continue;
-    }
-    const Result<double> t = ParseRtlsTimestamp(fields[static_cast<size_t>(col_time)]);
-    if (!t.ok()) {
-      builder.Malformed(where, "column " + options.columns.time + ": " + t.error().message);
-      continue;
-    }
-    if (const std::string bad_time = CheckTime(*t); !bad_time.empty()) {
-      builder.Malformed(where, "column " + options.columns.time + ": " + bad_time);
-      continue;
-    }
-    double x = 0.0, y = 0.0;
-    if (!ParseDouble(fields[static_cast<size_t>(col_x)], &x)) {
-      builder.Malformed(where, "column " + options.columns.x + ": expected a finite number in metres, got " +
-                                   Quote(fields[static_cast<size_t>(col_x)]));
-      continue;
-    }
-    if (!ParseDouble(fields[static_cast<size_t>(col_y)], &y)) {
-      builder.Malformed(where, "column " + options.columns.y + ": expected a finite number in metres, got " +
-                                   Quote(fields[static_cast<size_t>(col_y)]));
-      continue;
-    }
-    builder.Add(tag, *t, x, y);
   }
-  if (!have_header) return MakeError(ErrorCode::kParse, source + ": empty trace: no header row");
-  return builder.Finish();
+  return reader.Finish();
 }
 
 namespace {
