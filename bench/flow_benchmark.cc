@@ -460,18 +460,20 @@ int main(int argc, char** argv) {
   app.add_option("--list", list, "Print the first N problems per run");
   app.add_option("--json", json_path, "Write the figures as JSON");
   app.add_flag("--diagnose", g_diagnose, "Print where the speed, transport and utilisation errors come from");
-  bool no_whole = false, no_refine = false, asymmetric = false;
+  bool no_whole = false, no_refine = false, asymmetric = false, no_shared = false;
   std::string distance = "stations", real_model = "real";
   app.add_option("--real-model", real_model, "Motion model of the real runs: real or constant")->capture_default_str();
   app.add_option("--ideal-model", g_ideal_model, "Motion model of the ideal run: constant or real")->capture_default_str();
   app.add_flag("--no-whole", no_whole, "End fits only (no whole-move fit)");
   app.add_flag("--no-refine", no_refine, "No corner refinement");
+  app.add_flag("--no-shared-accel", no_shared, "One acceleration per move (no shared per-track acceleration)");
   app.add_flag("--asymmetric", asymmetric, "Separate ramp times for acceleration and braking");
   app.add_option("--distance", distance, "path, stations or straight")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   g_options.move_fit.whole_move = !no_whole;
   g_options.move_fit.refine_corners = !no_refine;
   g_options.move_fit.symmetric_ramps = !asymmetric;
+  g_options.move_fit.shared_accel = !no_shared;
   g_real = real_model == "constant" ? MotionModel::kConstantSpeed : MotionModel::kReal;
   g_distance_given = app.count("--distance") > 0;
   g_options.speed_distance = distance == "stations"   ? DistanceModel::kStationRoute

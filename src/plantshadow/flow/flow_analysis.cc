@@ -78,7 +78,18 @@ std::vector<StopTimes> TimeStops(const std::vector<RtlsSample>& s, const Segment
   for (size_t k = 0; k + 1 < stops.size(); ++k) {
     const StandStill& a = stops[k].still;
     const StandStill& b = stops[k + 1].still;
-    MoveFit m = FitMove(s, seg.outlier, a.first, b.last, a.position, a.last, b.position, b.first, seg.sigma, o.move_fit);
+    (*moves)[k] = FitMove(s, seg.outlier, a.first, b.last, a.position, a.last, b.position, b.first, seg.sigma,
+                          o.move_fit);
+  }
+  if (o.move_fit.shared_accel && o.move_fit.symmetric_ramps) {
+    std::vector<MoveFit*> whole;
+    for (MoveFit& m : *moves) whole.push_back(&m);
+    SharedAccelRefit(whole, seg.sigma, o.move_fit);
+  }
+  for (size_t k = 0; k + 1 < stops.size(); ++k) {
+    const StandStill& a = stops[k].still;
+    const StandStill& b = stops[k + 1].still;
+    const MoveFit& m = (*moves)[k];
     if (m.departure.ok && m.departure.t > a.t_first && m.departure.t < s[b.first].t) {
       times[k].end = m.departure.t;
       times[k].sigma_end = m.departure.sigma_t;
@@ -89,7 +100,6 @@ std::vector<StopTimes> TimeStops(const std::vector<RtlsSample>& s, const Segment
       times[k + 1].sigma_start = m.arrival.sigma_t;
       times[k + 1].start_fitted = true;
     }
-    (*moves)[k] = std::move(m);
   }
   // The track's first arrival and last departure, when it starts or ends moving.
   if (!stops.empty() && !times.front().start_truncated) {

@@ -153,6 +153,64 @@ double SolveTrapezoid(const std::vector<double>& t, const std::vector<double>& s
   return std::sqrt(ss / static_cast<double>(t.size()));
 }
 
+// The trapezoid of a given acceleration a over L in time T: the ramp time tau
+// solves tau (T - tau) = L / a (cruise v = a tau); a move too short for a
+// trapezoid at that acceleration is a triangle (tau = T / 2).
+template <typename T>
+T RampFraction(const T& duration, double L, double a) {
+  using std::sqrt;
+  const T disc = duration * duration - T(4.0 * L / a);
+  if (disc <= T(0.0)) return T(1.0);
+  return (duration - sqrt(disc)) / duration;  // f = 2 tau / T
+}
+
+struct FixedAccelResidual {
+  double t, s, L, a;
+  template <typename T>
+  bool operator()(const T* p, T* r) const {
+    const T f = RampFraction(p[1], L, a);
+    r[0] = T(s) - TrapezoidProgress(T(t), p[0], p[1], f, f, L);
+    return true;
+  }
+};
+
+// Refits t0 and T of a whole move at acceleration a (p = {t0 - t_ref, T} in
+// and out); returns the robust cost, *rms the plain rms residual.
+double SolveFixedAccel(const MoveFit& fit, double a, double sigma, double p[2], double* rms) {
+  ceres::Problem problem;
+  for (size_t i = 0; i < fit.whole_t.size(); ++i) {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FixedAccelResidual, 1, 2>(
+                                 new FixedAccelResidual{fit.whole_t[i], fit.whole_p[i], fit.length, a}),
+                             new ceres::HuberLoss(2.0 * sigma), p);
+  }
+  problem.SetParameterLowerBound(p, 1, 0.2);
+  ceres::Solver::Options options;
+  options.max_num_iterations = 30;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  double ss = 0.0;
+  const double f = RampFraction(p[1], fit.length, a);
+  for (size_t i = 0; i < fit.whole_t.size(); ++i) {
+    const double r = fit.whole_p[i] - TrapezoidProgress(fit.whole_t[i], p[0], p[1], f, f, fit.length);
+    ss += r * r;
+  }
+  *rms = std::sqrt(ss / static_cast<double>(std::max<size_t>(fit.whole_t.size(), 1)));
+  return summary.final_cost;
+}
+
+// The summed robust cost of all moves at acceleration a.
+double SharedAccelCost(const std::vector<MoveFit*>& moves, double a, double sigma) {
+  double cost = 0.0;
+  for (const MoveFit* m : moves) {
+    double p[2] = {m->departure.t - m->t_ref, m->arrival.t - m->departure.t};
+    double rms = 0.0;
+    cost += SolveFixedAccel(*m, a, sigma, p, &rms);
+  }
+  return cost;
+}
+
 double PolylineLength(const std::vector<Eigen::Vector2d>& r) {
   double d = 0.0;
   for (size_t i = 1; i < r.size(); ++i) d += (r[i] - r[i - 1]).norm();
@@ -221,6 +279,11 @@ void FitWholeMove(const std::vector<RtlsSample>& s, const std::vector<bool>& out
   fit->whole_rms = rms;
   if (!(rms <= o.max_whole_rms_sigmas * sigma) || !std::isfinite(best[0])) return;
   fit->whole = true;
+  const double tau = best[2] * best[1] * 0.5;
+  fit->accel = fit->length / (best[1] - 0.5 * (best[2] + (o.symmetric_ramps ? best[2] : best[3])) * best[1] * 0.5) / tau;
+  fit->t_ref = t_ref;
+  fit->whole_t = std::move(t);
+  fit->whole_p = std::move(p);
   fit->departure.ok = fit->arrival.ok = true;
   fit->departure.t = t_ref + best[0];
   fit->arrival.t = t_ref + best[0] + best[1];
@@ -294,6 +357,53 @@ void RefineCorners(const std::vector<Eigen::Vector2d>& samples, bool fixed_start
 }
 
 }  // namespace
+
+double SharedAccelRefit(std::vector<MoveFit*> moves, double sigma, const MoveFitOptions& o) {
+  std::erase_if(moves, [](const MoveFit* m) { return !m->whole || m->whole_t.empty(); });
+  if (moves.size() < 2) return 0.0;
+  // Coarse log grid, then golden section in the best cell (the cost is smooth in log a).
+  constexpr int kGrid = 12;
+  const double lo = std::log(0.1), hi = std::log(4.0), step = (hi - lo) / (kGrid - 1);
+  int best = 0;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < kGrid; ++i) {
+    const double c = SharedAccelCost(moves, std::exp(lo + step * i), sigma);
+    if (c < best_cost) {
+      best_cost = c;
+      best = i;
+    }
+  }
+  double a = std::max(lo, lo + step * (best - 1)), b = std::min(hi, lo + step * (best + 1));
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double x1 = b - g * (b - a), x2 = a + g * (b - a);
+  double f1 = SharedAccelCost(moves, std::exp(x1), sigma), f2 = SharedAccelCost(moves, std::exp(x2), sigma);
+  for (int it = 0; it < 12; ++it) {
+    if (f1 < f2) {
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - g * (b - a);
+      f1 = SharedAccelCost(moves, std::exp(x1), sigma);
+    } else {
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + g * (b - a);
+      f2 = SharedAccelCost(moves, std::exp(x2), sigma);
+    }
+  }
+  const double accel = std::exp(0.5 * (a + b));
+  for (MoveFit* m : moves) {
+    double p[2] = {m->departure.t - m->t_ref, m->arrival.t - m->departure.t};
+    double rms = 0.0;
+    SolveFixedAccel(*m, accel, sigma, p, &rms);
+    if (!(rms <= o.max_whole_rms_sigmas * sigma) || !std::isfinite(p[0]) || !std::isfinite(p[1])) continue;
+    m->departure.t = m->t_ref + p[0];
+    m->arrival.t = m->t_ref + p[0] + p[1];
+    m->accel = accel;
+  }
+  return accel;
+}
 
 double SignedProgress(const std::vector<Eigen::Vector2d>& r, const Eigen::Vector2d& p) {
   if (r.size() < 2) return 0.0;

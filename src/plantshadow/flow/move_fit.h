@@ -42,6 +42,9 @@ struct MoveFitOptions {
   bool whole_move = true;         // fit both ends at once (shared cruise speed and length)
   bool symmetric_ramps = true;    // one ramp time for acceleration and braking
   double max_whole_rms_sigmas = 2.0;
+  // One acceleration per track (a vehicle's drive limit), estimated from all
+  // its whole moves at once (see SharedAccelRefit); the moves are refitted with it.
+  bool shared_accel = true;
 };
 
 struct MoveEnd {
@@ -57,6 +60,10 @@ struct MoveFit {
   MoveEnd departure, arrival;
   bool whole = false;       // the times come from the whole-move fit
   double whole_rms = 0.0;   // its rms residual, m
+  double accel = 0.0;       // m/s^2, the whole fit's (first) ramp acceleration
+  // The samples of the whole fit: times relative to t_ref, signed progress.
+  double t_ref = 0.0;
+  std::vector<double> whole_t, whole_p;
 };
 
 // Samples [from, to] of `s` (indices, inclusive) span the move with the end of
@@ -66,6 +73,19 @@ struct MoveFit {
 MoveFit FitMove(const std::vector<RtlsSample>& s, const std::vector<bool>& outlier, size_t from, size_t to,
                 std::optional<Eigen::Vector2d> a, size_t a_last, std::optional<Eigen::Vector2d> b, size_t b_first,
                 double sigma, const MoveFitOptions& options);
+
+// The shared acceleration of a track's moves (MoveFitOptions::shared_accel).
+// A carrier's ramp is hard to see in one move under UWB noise (its first
+// metre is a few sigma), so the start and the ramp time of one move trade off
+// against each other (sigma_t0 ~ sigma_tau / 2). A vehicle accelerates and
+// brakes at its drive's limit, the same on every move: the acceleration that
+// minimises the summed robust cost of all whole moves of the track (each
+// refitted with only t0 and T free, the ramp time following from L, T and a),
+// searched on a log grid over [0.1, 4] m/s^2 and refined by golden section,
+// is applied to every whole move whose refit rms stays <= max_whole_rms_sigmas
+// sigma. Needs >= 2 whole moves (else nothing changes). Returns the
+// acceleration used (0 if none).
+double SharedAccelRefit(std::vector<MoveFit*> moves, double sigma, const MoveFitOptions& options);
 
 // Exposed for tests: arc length of the point of `path` nearest p, the first
 // and last legs extended beyond the ends (negative before the start).
