@@ -3,6 +3,8 @@
 #include <charconv>
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 #include "plantshadow/core/units.h"
 
 namespace plantshadow {
@@ -84,12 +86,19 @@ Result<TransformFit> FitPlantFromRtls(const std::vector<FitPoint>& points, bool 
                      "RTLS transform fit: the plant positions of the known points all lie at one place; "
                      "the rotation is undetermined");
   }
+  // Umeyama (1991), least-squares similarity between the two point sets (Eigen's implementation;
+  // dynamic sizes: GCC 12 reports a false stringop-overread in the fixed 2-row instantiation).
+  Eigen::MatrixXd rtls(2, points.size()), plant(2, points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    rtls.col(static_cast<Eigen::Index>(i)) = points[i].in_rtls;
+    plant.col(static_cast<Eigen::Index>(i)) = points[i].in_plant;
+  }
+  const Eigen::MatrixXd m = Eigen::umeyama(rtls, plant, estimate_scale);
   TransformFit fit;
   fit.points = static_cast<int>(points.size());
-  fit.plant_from_rtls.yaw = std::atan2(cross, dot);
-  fit.plant_from_rtls.scale = estimate_scale ? magnitude / var_r : 1.0;
-  Similarity2d no_t = fit.plant_from_rtls;
-  fit.plant_from_rtls.translation = mean_p - no_t * mean_r;
+  fit.plant_from_rtls.yaw = std::atan2(m(1, 0), m(0, 0));
+  fit.plant_from_rtls.scale = estimate_scale ? std::hypot(m(0, 0), m(1, 0)) : 1.0;
+  fit.plant_from_rtls.translation = Eigen::Vector2d(m(0, 2), m(1, 2));
   double sum2 = 0.0;
   for (const FitPoint& q : points) {
     const double r = (fit.plant_from_rtls * q.in_rtls - q.in_plant).norm();

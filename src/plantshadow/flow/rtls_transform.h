@@ -3,8 +3,8 @@
 // Model (2D similarity; rigid when scale = 1):
 //   x_in_plant = scale * R(yaw) * x_in_rtls + translation,  R(yaw) = [c -s; s c].
 // Fit: min over scale, yaw, t of sum_i |p_i - (scale R(yaw) r_i + t)|^2 for RTLS
-// positions r_i of known plant points p_i. Closed form, the planar case of
-// S. Umeyama, IEEE TPAMI 13(4) 1991, Eq. 40-42: with centred points a_i = r_i - mean(r),
+// positions r_i of known plant points p_i: S. Umeyama, IEEE TPAMI 13(4) 1991,
+// computed by Eigen::umeyama. In the plane it equals, with centred points a_i = r_i - mean(r),
 // b_i = p_i - mean(p):  yaw = atan2(sum a_i x b_i, sum a_i . b_i),
 //   scale = sqrt((sum a.b)^2 + (sum a x b)^2) / sum |a_i|^2  (or 1),
 //   t = mean(p) - scale R mean(r).
