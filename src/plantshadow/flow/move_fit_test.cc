@@ -70,5 +70,46 @@ TEST(MoveFit, TrapezoidalMoveTimesAndLengthUnderNoise) {
   EXPECT_GE(within, 8) << "of " << runs;
 }
 
+// One carrier (a = 0.4 m/s^2, v = 1 m/s) makes 24 straight 8 m moves under
+// sigma 0.2 m at 2 Hz. Alone, each move's ramp is barely visible and its
+// start and duration trade off against its ramp time (rms duration error
+// ~0.9 s); with the acceleration shared by all moves the durations are
+// closer to the truth and the acceleration comes out within 30 %.
+TEST(MoveFit, SharedAccelerationOfOneCarrierTightensTheDurations) {
+  const double a = 0.4, v = 1.0, L = 8.0, ramp = v / a, T = L / v + v / a, t_leave = 40.0;
+  std::vector<MoveFit> fits;
+  std::vector<double> truth_start;
+  for (unsigned seed = 1; seed <= 24; ++seed) {
+    std::mt19937_64 rng(100 + seed);
+    std::normal_distribution<double> n(0.0, 0.2);
+    std::vector<RtlsSample> s;
+    for (double t = 0.02 * seed; t <= 100.0; t += 0.5) {
+      const double u = std::clamp(t - t_leave, 0.0, T);
+      const double d = u < ramp ? 0.5 * a * u * u
+                       : u > T - ramp ? L - 0.5 * a * (T - u) * (T - u)
+                                      : 0.5 * a * ramp * ramp + v * (u - ramp);
+      s.push_back({kMoveT0 + t, 1.0 + d + n(rng), 3.0 + n(rng)});
+    }
+    size_t a_last = 0, b_first = 0;
+    while (s[a_last + 1].t < kMoveT0 + t_leave + 1.0) ++a_last;
+    while (s[b_first].t < kMoveT0 + t_leave + T - 1.0) ++b_first;
+    const std::vector<bool> outlier(s.size(), false);
+    fits.push_back(FitMove(s, outlier, 0, s.size() - 1, Eigen::Vector2d(1, 3), a_last, Eigen::Vector2d(9, 3), b_first,
+                           0.2, {}));
+    ASSERT_TRUE(fits.back().whole) << seed;
+  }
+  const auto rms_duration_error = [&] {
+    double ss = 0.0;
+    for (const MoveFit& m : fits) ss += std::pow(m.arrival.t - m.departure.t - T, 2);
+    return std::sqrt(ss / static_cast<double>(fits.size()));
+  };
+  const double alone = rms_duration_error();
+  std::vector<MoveFit*> moves;
+  for (MoveFit& m : fits) moves.push_back(&m);
+  const double shared = SharedAccelRefit(moves, 0.2, {});
+  EXPECT_NEAR(shared, a, 0.3 * a);
+  EXPECT_LT(rms_duration_error(), 0.8 * alone) << "alone " << alone;
+}
+
 }  // namespace
 }  // namespace plantshadow
