@@ -4,7 +4,9 @@
 //   plantshadow flow simulate --scenario learning-factory
 //     --trace scenarios/rtls/learning-factory.csv --truth scenarios/rtls/learning-factory-truth.csv
 // (one line; scenarios/rtls/make-sample.sh runs it).
+#include <chrono>
 #include <iostream>
+#include <memory>
 
 #include "command.h"
 #include "plantshadow/core/atomic_file.h"
@@ -135,6 +137,14 @@ int RunAnalysis(const FlowArgs& a) {
   o.flow.speed_distance = a.distance == "straight"   ? DistanceModel::kStraight
                           : a.distance == "stations" ? DistanceModel::kStationRoute
                                                      : DistanceModel::kPath;
+  // A progress line (one per line, so a log keeps it readable) every >= 2 s on a long trace.
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+  o.import.progress = [last](int64_t done, int64_t total) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - *last < std::chrono::seconds(2) || done >= total) return;
+    *last = now;
+    std::cerr << "flow: read " << done / (1 << 20) << " of " << total / (1 << 20) << " MiB of the trace\n";
+  };
   Result<FlowRun> run = RunFlow(o);
   if (!run.ok()) return Fail(run.error().ToString());
   std::cout << run->summary << "wrote " << a.out << "/{visits.csv,transports.csv,facilities_flow.csv,heatmap.png,spaghetti.svg}\n";

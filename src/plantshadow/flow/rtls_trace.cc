@@ -4,7 +4,10 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <limits>
 #include <sstream>
 #include <unordered_map>
@@ -508,7 +511,51 @@ Result<RtlsTrace> ParseQuuppaJson(std::string_view text, const std::string& sour
   return builder.Finish();
 }
 
+namespace {
+
+// The CSV file in pieces: complete lines go to the reader, the rest of a piece
+// waits for the next one.
+Result<RtlsTrace> LoadRtlsCsvStreaming(const std::filesystem::path& path, const RtlsImportOptions& options) {
+  PS_RETURN_IF_ERROR(options.Check());
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return MakeError(ErrorCode::kIo, path.string() + ": cannot open: " + std::strerror(errno));
+  std::error_code ec;
+  const auto total = static_cast<int64_t>(std::filesystem::file_size(path, ec));
+  CsvTraceReader reader(path.string(), options);
+  constexpr size_t kPiece = 4u << 20;
+  std::string buffer;
+  int64_t read = 0;
+  bool first = true;
+  while (in) {
+    const size_t keep = buffer.size();
+    buffer.resize(keep + kPiece);
+    in.read(buffer.data() + keep, static_cast<std::streamsize>(kPiece));
+    const auto got = static_cast<size_t>(in.gcount());
+    buffer.resize(keep + got);
+    read += static_cast<int64_t>(got);
+    if (in.bad()) return MakeError(ErrorCode::kIo, path.string() + ": read failed");
+    std::string_view text(buffer);
+    if (first && text.size() >= 3 && text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // UTF-8 BOM
+    first = false;
+    const bool eof = !in;
+    size_t pos = 0;
+    while (pos < text.size()) {
+      const size_t end = text.find('\n', pos);
+      if (end == std::string_view::npos && !eof) break;  // an incomplete line: wait for the next piece
+      const size_t stop = end == std::string_view::npos ? text.size() : end;
+      PS_RETURN_IF_ERROR(reader.AddLine(text.substr(pos, stop - pos)));
+      pos = stop + 1;
+    }
+    buffer.erase(0, std::min(buffer.size(), pos + (buffer.size() - text.size())));
+    if (options.progress) options.progress(read, ec ? read : total);
+  }
+  return reader.Finish();
+}
+
+}  // namespace
+
 Result<RtlsTrace> LoadRtlsTrace(const std::filesystem::path& path, const RtlsImportOptions& options) {
+  if (options.format == RtlsFormat::kCsv) return LoadRtlsCsvStreaming(path, options);
   Result<std::string> text = ReadFile(path);
   if (!text.ok()) return text.error();
   return options.format == RtlsFormat::kCsv ? ParseRtlsCsv(*text, path.string(), options)

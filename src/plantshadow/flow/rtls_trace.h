@@ -26,6 +26,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -79,6 +80,9 @@ struct RtlsImportOptions {
   char delimiter = ',';
   bool lenient = false;
   int max_messages = 10;
+  // LoadRtlsTrace on a CSV file: called after each piece read (bytes read so
+  // far, file size), e.g. for a progress line on a long trace.
+  std::function<void(int64_t bytes_read, int64_t bytes_total)> progress;
 
   Status Check() const;
 };
@@ -94,7 +98,9 @@ std::string FormatIsoTimestamp(double seconds_since_epoch);
 Result<RtlsTrace> ParseRtlsCsv(std::string_view text, const std::string& source, const RtlsImportOptions& options);
 Result<RtlsTrace> ParseQuuppaJson(std::string_view text, const std::string& source,
                                   const RtlsImportOptions& options);
-// Reads the file and dispatches on options.format.
+// Reads the file and dispatches on options.format. A CSV file is read in
+// pieces of 4 MiB and parsed as it comes (memory holds the samples, not the
+// file's text: 10 M samples take ~250 MB, not ~1 GB); JSON is read whole.
 Result<RtlsTrace> LoadRtlsTrace(const std::filesystem::path& path, const RtlsImportOptions& options);
 
 // One line per report field, for people ("trace.csv: 1200 rows, 1198 samples, 2 duplicates ...").

@@ -1,5 +1,8 @@
 #include "plantshadow/flow/rtls_trace.h"
 
+#include <filesystem>
+#include <fstream>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -176,6 +179,48 @@ TEST(RtlsCsv, RefusesRowsWithAnotherFieldCountAndTimesOutsideTheWindow) {
   const Result<RtlsTrace> q = ParseQuuppaJson(R"({"tagId":"a","location":[1,2,0],"locationTS":0})", "q.json", {});
   ASSERT_FALSE(q.ok());
   EXPECT_THAT(q.error().message, HasSubstr("line 1: locationTS: time 0 s since 1970 is outside"));
+}
+
+// The file is read in 4 MiB pieces: a 6 MB trace (lines cut across piece
+// boundaries, a byte order mark, CRLF and a malformed row) imports exactly as
+// the same text parsed in memory; the progress callback ends at the file size.
+TEST(RtlsCsv, FileReadInPiecesEqualsTheTextInMemory) {
+  std::string text = "\xEF\xBB\xBFtag_id,timestamp,x,y\r\n";
+  for (int i = 0; i < 150000; ++i) {
+    text += "T" + std::to_string(i % 7) + "," + std::to_string(1765540800000LL + 10LL * i) + "," +
+            std::to_string(0.001 * i) + "," + std::to_string(2.5 + 0.0001 * i) + (i % 3 == 0 ? "\r\n" : "\n");
+  }
+  text += "T1,1765540800000,abc,1\n";
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "plantshadow_rtls_pieces.csv";
+  std::ofstream(path, std::ios::binary) << text;
+  RtlsImportOptions o;
+  o.lenient = true;
+  int64_t last = 0, total = 0;
+  o.progress = [&](int64_t done, int64_t all) {
+    EXPECT_GE(done, last);
+    last = done;
+    total = all;
+  };
+  const RtlsTrace file = LoadRtlsTrace(path, o).value();
+  const RtlsTrace memory = ParseRtlsCsv(text, path.string(), o).value();
+  EXPECT_EQ(last, static_cast<int64_t>(text.size()));
+  EXPECT_EQ(total, static_cast<int64_t>(text.size()));
+  ASSERT_EQ(file.tracks.size(), 7u);
+  ASSERT_EQ(file.tracks.size(), memory.tracks.size());
+  for (size_t k = 0; k < file.tracks.size(); ++k) {
+    ASSERT_EQ(file.tracks[k].samples.size(), memory.tracks[k].samples.size());
+    for (size_t i = 0; i < file.tracks[k].samples.size(); ++i) {
+      EXPECT_EQ(file.tracks[k].samples[i].t, memory.tracks[k].samples[i].t);
+      EXPECT_EQ(file.tracks[k].samples[i].x, memory.tracks[k].samples[i].x);
+    }
+  }
+  EXPECT_EQ(file.report.rows, 150001);
+  EXPECT_EQ(file.report.malformed, 1);
+  EXPECT_EQ(file.report.malformed_messages, memory.report.malformed_messages);
+  std::filesystem::remove(path);
+  const Result<RtlsTrace> missing = LoadRtlsTrace(path, {});
+  ASSERT_FALSE(missing.ok());
+  EXPECT_THAT(missing.error().message, ::testing::HasSubstr("plantshadow_rtls_pieces.csv: cannot open"));
 }
 
 }  // namespace
