@@ -1,10 +1,11 @@
-// GET with HTTP Digest (RFC 7616, MD5, qop=auth) for the checks' snapshots: the
+// GET with HTTP Digest (RFC 7616, MD5 or SHA-256, qop=auth) for the checks' snapshots: the
 // `onvif` package gives the snapshot URI but does not fetch it. Test code only.
 'use strict';
 const crypto = require('crypto');
 const http = require('http');
 
-const md5 = (s) => crypto.createHash('md5').update(s).digest('hex');
+const hash = (algorithm, s) =>
+  crypto.createHash(/^sha-256$/i.test(algorithm || '') ? 'sha256' : 'md5').update(s).digest('hex');
 
 function get(url, user, password, authorization) {
   return new Promise((resolve, reject) => {
@@ -30,10 +31,12 @@ async function digestGet(url, user, password) {
   const uri = u.pathname + u.search;
   const cnonce = crypto.randomBytes(8).toString('hex');
   const nc = '00000001';
-  const ha1 = md5(`${user}:${p.realm}:${password}`);
-  const ha2 = md5(`GET:${uri}`);
-  const response = md5(`${ha1}:${p.nonce}:${nc}:${cnonce}:auth:${ha2}`);
-  const auth = `Digest username="${user}", realm="${p.realm}", nonce="${p.nonce}", uri="${uri}", qop=auth, ` +
+  const algorithm = p.algorithm || 'MD5';
+  const ha1 = hash(algorithm, `${user}:${p.realm}:${password}`);
+  const ha2 = hash(algorithm, `GET:${uri}`);
+  const response = hash(algorithm, `${ha1}:${p.nonce}:${nc}:${cnonce}:auth:${ha2}`);
+  const auth = `Digest username="${user}", realm="${p.realm}", nonce="${p.nonce}", uri="${uri}", ` +
+               `algorithm=${algorithm}, qop=auth, ` +
                `nc=${nc}, cnonce="${cnonce}", response="${response}"` + (p.opaque ? `, opaque="${p.opaque}"` : '');
   return get(url, user, password, auth);
 }

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "plantshadow/camera/http/http_digest.h"
 #include "plantshadow/camera/onvif/ws_security.h"
+#include "plantshadow/core/error.h"
 
 namespace plantshadow {
 
@@ -40,27 +42,36 @@ std::map<std::string, std::string> ParseDigestParams(const std::string& header) 
 }
 
 DigestAuthenticator::DigestAuthenticator(std::string realm, std::string user, std::string password,
-                                         double nonce_lifetime_s)
+                                         double nonce_lifetime_s, std::string algorithm)
     : realm_(std::move(realm)),
       user_(std::move(user)),
       password_(std::move(password)),
       secret_(RandomHex(16)),
-      nonce_lifetime_s_(nonce_lifetime_s) {}
+      nonce_lifetime_s_(nonce_lifetime_s),
+      algorithm_(std::move(algorithm)) {
+  PS_CHECK(algorithm_ == "MD5" || algorithm_ == "SHA-256", "Digest algorithm must be MD5 or SHA-256");
+}
+
+std::string DigestAuthenticator::Hash(const std::string& text) const {
+  return DigestHashHex(algorithm_ == "MD5" ? DigestAlgorithm::kMd5 : DigestAlgorithm::kSha256, text);
+}
 
 std::string DigestAuthenticator::MakeNonce(double now_s) const {
-  char stamp[32];
-  std::snprintf(stamp, sizeof(stamp), "%llx", static_cast<unsigned long long>(std::llround(now_s * 1000.0)));
+  char stamp[64];
+  // The serial keeps two challenges within one millisecond apart (each has its own nc).
+  std::snprintf(stamp, sizeof(stamp), "%llx:%lx", static_cast<unsigned long long>(std::llround(now_s * 1000.0)),
+                ++serial_);
   return std::string(stamp) + ":" + Md5Hex(std::string(stamp) + ":" + secret_);
 }
 
 std::string DigestAuthenticator::Challenge(double now_s, bool stale) const {
-  return "Digest realm=\"" + realm_ + "\", qop=\"auth\", algorithm=MD5, nonce=\"" + MakeNonce(now_s) +
+  return "Digest realm=\"" + realm_ + "\", qop=\"auth\", algorithm=" + algorithm_ + ", nonce=\"" + MakeNonce(now_s) +
          "\", opaque=\"" + Md5Hex(realm_) + "\"" + (stale ? ", stale=true" : "");
 }
 
 DigestAuthenticator::Outcome DigestAuthenticator::Check(const std::string& authorization_header,
                                                         const std::string& method, const std::string& target,
-                                                        double now_s) const {
+                                                        double now_s) {
   if (authorization_header.empty()) return Outcome::kMissing;
   if (authorization_header.size() < 7 ||
       !(authorization_header.compare(0, 7, "Digest ") == 0 || authorization_header.compare(0, 7, "digest ") == 0)) {
@@ -68,28 +79,37 @@ DigestAuthenticator::Outcome DigestAuthenticator::Check(const std::string& autho
   }
   auto p = ParseDigestParams(authorization_header);
   const std::string& nonce = p["nonce"];
-  const std::size_t colon = nonce.find(':');
+  const std::size_t colon = nonce.rfind(':');
   if (p["username"].empty() || nonce.empty() || p["response"].empty() || p["uri"].empty() ||
       colon == std::string::npos) {
     return Outcome::kMalformed;
   }
-  const std::string stamp = nonce.substr(0, colon);
+  const std::string stamp = nonce.substr(0, colon);  // "time:serial"
   if (Md5Hex(stamp + ":" + secret_) != nonce.substr(colon + 1)) return Outcome::kWrongCredentials;
   if (p["uri"] != target) return Outcome::kMalformed;
-  if (!p["algorithm"].empty() && p["algorithm"] != "MD5" && p["algorithm"] != "md5") return Outcome::kMalformed;
-  const std::string ha1 = Md5Hex(user_ + ":" + realm_ + ":" + password_);
-  const std::string ha2 = Md5Hex(method + ":" + p["uri"]);
+  std::string algorithm = p["algorithm"].empty() ? "MD5" : p["algorithm"];
+  for (char& c : algorithm) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (algorithm != algorithm_) return Outcome::kMalformed;
+  const std::string ha1 = Hash(user_ + ":" + realm_ + ":" + password_);
+  const std::string ha2 = Hash(method + ":" + p["uri"]);
   std::string expected;
   if (p["qop"].empty()) {
-    expected = Md5Hex(ha1 + ":" + nonce + ":" + ha2);
+    expected = Hash(ha1 + ":" + nonce + ":" + ha2);
   } else if (p["qop"] == "auth") {
-    expected = Md5Hex(ha1 + ":" + nonce + ":" + p["nc"] + ":" + p["cnonce"] + ":auth:" + ha2);
+    expected = Hash(ha1 + ":" + nonce + ":" + p["nc"] + ":" + p["cnonce"] + ":auth:" + ha2);
   } else {
     return Outcome::kMalformed;
   }
   if (p["username"] != user_ || p["realm"] != realm_ || p["response"] != expected) return Outcome::kWrongCredentials;
   const double issued_ms = static_cast<double>(std::strtoull(stamp.c_str(), nullptr, 16));
   if (now_s * 1000.0 - issued_ms > nonce_lifetime_s_ * 1000.0) return Outcome::kStale;
+  if (p["qop"].empty()) return Outcome::kOk;
+  const unsigned long nc = std::strtoul(p["nc"].c_str(), nullptr, 16);
+  std::lock_guard<std::mutex> lock(nc_mutex_);
+  if (last_nc_.size() >= 4096) last_nc_.clear();
+  unsigned long& last = last_nc_[nonce];
+  if (nc <= last) return Outcome::kReplay;
+  last = nc;
   return Outcome::kOk;
 }
 

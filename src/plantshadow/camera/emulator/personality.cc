@@ -43,6 +43,17 @@ std::vector<Personality> MakePersonalities() {
   strict.behaviour.advertise_username_token = true;
   strict.behaviour.ws_security_only = true;
   out.push_back(strict);
+
+  Personality digest{"digest-onvif", true, {}};
+  digest.behaviour.newest_command_wins = true;
+  digest.behaviour.motion_start_delay_s = 0.6;
+  digest.behaviour.empty_post_status = 400;
+  digest.behaviour.fault_http_status = 500;
+  digest.behaviour.nested_fault_subcodes = true;
+  digest.behaviour.http_digest_only = true;
+  digest.behaviour.digest_algorithm = "SHA-256";
+  digest.behaviour.digest_nonce_lifetime_s = 2.0;
+  out.push_back(digest);
   return out;
 }
 

@@ -19,6 +19,12 @@
 //   strict-onvif   ONVIF; non-blocking, 1 s start, an empty POST answered 500, faults
 //                  in 500 with subcodes, no MoveStatus at all, WS-UsernameToken
 //                  advertised, only the PRE_AUTH calls answered without credentials
+//   digest-onvif   ONVIF; only HTTP Digest (UsernameToken="false" advertised, a
+//                  WS-UsernameToken ignored: every other call needs the HTTP
+//                  Authorization), SHA-256 challenges, nonces stale after 2 s
+//                  (wall), nc replay refused, an empty POST answered 400 (so
+//                  libcurl's own Digest, which probes body-less, cannot log in),
+//                  faults in 500, non-blocking, 600 ms start
 // Times are camera seconds: the emulator plays them back over time_scale like moves.
 #pragma once
 
@@ -48,6 +54,9 @@ struct EmulatorBehaviour {
   bool vapix_pan_range_checked = false;  // VAPIX pan outside -180..180: "Error:" (a real Axis)
   bool advertise_username_token = false;  // GetServices: device Security UsernameToken="true"
   bool ws_security_only = false;          // HTTP Digest not offered for SOAP (401 never answered)
+  bool http_digest_only = false;          // a WS-UsernameToken is ignored: HTTP Digest or 401
+  std::string digest_algorithm = "MD5";   // of the challenges: "MD5" or "SHA-256"
+  double digest_nonce_lifetime_s = 300;   // wall seconds; then stale=true
 };
 
 struct Personality {

@@ -2,14 +2,21 @@
 // timeouts, and retries with exponential backoff.
 //
 // Contract:
-// - Request(step, method, path, body) sends to base_url + path. Credentials go to
-//   libcurl as CURLOPT_USERNAME/PASSWORD (never in a URL), with CURLAUTH_DIGEST
-//   (RFC 7616; Basic only when `allow_basic` and the base URL is https).
-// - GET, Post, GetUrl always offer Digest. PostSoap sends HTTP credentials only with
-//   HttpAuth::kDigest: an ONVIF request carries one credential level (Core: a
+// - Request(step, method, path, body) sends to base_url + path. HTTP Digest
+//   (RFC 7616, MD5 or SHA-256, qop=auth; http_digest.h) is computed here, not by
+//   libcurl, whose CURLAUTH_DIGEST first sends a body-less probe (Content-Length 0)
+//   that real cameras answer with 400 or 500: every request goes with its body; a
+//   401 challenge is answered by sending the request again with the Authorization;
+//   the nonce is kept for the next requests to the same origin (nc counts up, a
+//   fresh cnonce each), and a 401 with stale=true or to a kept nonce draws one new
+//   round. A 401 to the answer of its own challenge is a kAuth error. Basic only
+//   when `allow_basic` and the URL is https, and only if the camera offers no Digest.
+//   Credentials never go into a URL or a log line.
+// - GET, Post, GetUrl always offer credentials. PostSoap sends HTTP credentials only
+//   with HttpAuth::kDigest: an ONVIF request carries one credential level (Core: a
 //   client should not send WS-Security and HTTP Digest together), and a PRE_AUTH
-//   call none. Without credentials libcurl sends the body at once; with Digest and
-//   no challenge seen yet it first sends a body-less probe (Content-Length 0).
+//   call none; a Digest challenge drawn by such a request is kept for the next
+//   request with credentials.
 // - A timeout, a refused or dropped connection, or an HTTP 5xx is retried up to
 //   max_attempts times, waiting backoff_initial_s * backoff_factor^k between tries;
 //   then a kTimeout (no answer) or kCamera (5xx) error. HTTP 401 is a kAuth error at
@@ -25,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "plantshadow/camera/http/http_digest.h"
 #include "plantshadow/core/error.h"
 
 namespace plantshadow {
@@ -79,15 +87,23 @@ class HttpClient {
   const HttpOptions& options() const { return options_; }
   // The password, for the drivers' own authentication headers (WS-Security); never log it.
   const std::string& password() const { return password_; }
-  // Requests sent, retries included (for tests and benchmarks).
+  // Requests sent, retries and Digest rounds included (for tests and benchmarks).
   int requests_sent() const { return requests_sent_; }
+  // 401 challenges answered (a first one, stale nonces, a restarted camera).
+  int digest_challenges() const { return digest_challenges_; }
 
  private:
   Result<HttpResponse> Perform(const std::string& step, const std::string& url, const std::string* body,
                                const std::string& content_type, HttpRequestKind kind = HttpRequestKind());
   // Sets the handle's options for one request; returns the header list to free.
   void* Configure(const std::string& url, const std::string* body, const std::string& content_type,
-                  bool credentials, HttpResponse& response);
+                  const std::string& authorization, HttpResponse& response);
+  // One exchange; a CURLcode. SendAuthenticated adds the Digest rounds.
+  long SendOnce(const std::string& url, const std::string* body, const std::string& content_type,
+                const std::string& authorization, HttpResponse& response);
+  long SendAuthenticated(const std::string& url, const std::string* body, const std::string& content_type,
+                         bool credentials, HttpResponse& response);
+  std::string Authorization(const std::string& url, const std::string* body);
   std::string camera_name_;
   std::string base_url_;
   std::string user_;
@@ -96,6 +112,10 @@ class HttpClient {
   std::mutex mutex_;
   void* curl_ = nullptr;  // CURL*
   int requests_sent_ = 0;
+  int digest_challenges_ = 0;
+  DigestSession digest_;     // the kept challenge (mutex_)
+  std::string digest_origin_;  // the origin it was drawn from
+  bool basic_ = false;         // Basic chosen (https, allow_basic, no Digest offered)
 };
 
 // Process-wide curl_global_init (idempotent, thread-safe).

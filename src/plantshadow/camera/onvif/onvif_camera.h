@@ -12,8 +12,8 @@
 //   calls (GetSystemDateAndTime, GetServices, GetCapabilities; sent again with
 //   credentials if the camera wants them), else a WS-UsernameToken PasswordDigest
 //   (ws_security.h) unless GetServices says UsernameToken="false" or the camera
-//   answers HTTP 401, then HTTP Digest. A request with a body is sent with it: no
-//   body-less Digest probe where WS-Security is used.
+//   answers HTTP 401, then HTTP Digest (camera/http/http_digest.h). Every request
+//   is sent with its body, HTTP Digest included: no body-less probe.
 // - A SOAP fault is the camera's answer in any HTTP status: a typed error after one
 //   attempt (kAuth for ter:NotAuthorized, else kCamera), naming the code, every
 //   subcode, the reason and the HTTP status. XML text is trimmed (xs:anyURI etc.).
