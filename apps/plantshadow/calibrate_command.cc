@@ -1,7 +1,8 @@
 // `plantshadow calibrate axes|zoom --camera URI (--plant FILE | --scenario NAME)
-//  [--camera-pose X,Y,Z,ROLL_DEG,PITCH_DEG,YAW_DEG] [--profile IN.yaml] --out profile.yaml`:
-// measures a camera against the reference tags of a plant (calibrate/) and writes
-// a camera profile that `capture --profile` uses. The profile given with --profile
+//  [--camera-pose X,Y,Z,ROLL_DEG,PITCH_DEG,YAW_DEG] [--profile IN.yaml] [--latency-moves N] --out profile.yaml`:
+// measures a camera against the reference tags of a plant (calibrate/), and its
+// command-to-motion latency (calibrate/motion_latency.h; --latency-moves 0 keeps
+// the --profile's), and writes a camera profile that `capture --profile` uses. The profile given with --profile
 // (default: the paper's) aims the camera and supplies what is not measured.
 // The password of a real camera comes from PLANTSHADOW_CAMERA_PASSWORD or
 // --credentials FILE (mode 0600), never from the command line.
@@ -13,6 +14,7 @@
 #include "capture_options.h"
 #include "command.h"
 #include "plantshadow/calibrate/axis_calibration.h"
+#include "plantshadow/calibrate/motion_latency.h"
 #include "plantshadow/calibrate/zoom_calibration.h"
 #include "plantshadow/capture/camera_source.h"
 #include "plantshadow/core/units.h"
@@ -32,6 +34,7 @@ struct CalibrateArgs {
   std::optional<unsigned> seed;
   bool marks_at_expected_pose = false;
   int repeats = 0;
+  int latency_moves = 5;
 };
 
 Result<Rigid3d> ParsePose(const std::string& text) {
@@ -67,6 +70,10 @@ void AddCommon(CLI::App* app, CalibrateArgs& a) {
   app->add_flag("--marks-at-expected-pose", a.marks_at_expected_pose,
                 "Use the measure marks at their expected poses as references too (a layout placed for calibration)");
   app->add_option("--repeats", a.repeats, "Repetitions per measurement (default: the procedure's)");
+  app->add_option("--latency-moves", a.latency_moves,
+                  "Moves that measure the command-to-motion latency (0: keep the --profile's)")
+      ->check(CLI::Range(0, 100))
+      ->capture_default_str();
 }
 
 int Run(bool axes, const CalibrateArgs& a) {
@@ -97,6 +104,16 @@ int Run(bool axes, const CalibrateArgs& a) {
   auto camera = (*cameras)(0, 0.0);
   if (!camera.ok()) return Fail(camera.error().message);
   std::cout << std::fixed;
+  if (a.latency_moves > 0) {
+    MotionLatencyOptions latency_options;
+    latency_options.moves = a.latency_moves;
+    auto latency = MeasureMotionLatency(**camera, latency_options);
+    if (!latency.ok()) return Fail(latency.error().message);
+    initial = latency->ApplyTo(initial);
+    std::cout << "command-to-motion latency of " << (*camera)->Describe() << " over " << latency->samples_s.size()
+              << " moves: median " << std::setprecision(3) << latency->median_s << " s, max " << latency->max_s
+              << " s (capture then waits " << MotionStartTimeout(initial, 2.0) << " s for a move to begin)\n";
+  }
   CameraProfile profile = initial;
   if (axes) {
     AxisCalibrationOptions options;

@@ -38,6 +38,7 @@ struct CameraSimArgs {
   double latency_ms = 0;
   int drop_stream_after = 0;
   int fail_every = 0;
+  int truncate_snapshot_every = 0;
   double fps = 25;
 };
 
@@ -48,7 +49,7 @@ RunFn SetupCameraSim(CLI::App& sub) {
   sub.add_option("--protocol", args->protocol, "vapix or onvif")->capture_default_str();
   sub.add_option("--personality", args->personality,
                  "Behave like a real camera (camera/emulator/personality.h): axis-m5525e-vapix, axis-onvif, "
-                 "generic-onvif, strict-onvif, or blocking (the default); sets the protocol");
+                 "generic-onvif, strict-onvif, digest-onvif, or blocking (the default); sets the protocol");
   sub.add_option("--listen", args->listen, "HOST:PORT (loopback by default)")->capture_default_str();
   sub.add_option("--user", args->user,
                  std::string("Require this user (password from ") + kCameraPasswordEnv + " or --credentials)");
@@ -59,6 +60,8 @@ RunFn SetupCameraSim(CLI::App& sub) {
   sub.add_option("--latency-ms", args->latency_ms, "Added latency per request")->capture_default_str();
   sub.add_option("--drop-stream-after", args->drop_stream_after, "Drop each MJPEG connection after N frames (0 never)");
   sub.add_option("--fail-every", args->fail_every, "Answer every Nth request with HTTP 500 (0 never)");
+  sub.add_option("--truncate-snapshot-every", args->truncate_snapshot_every,
+                 "Cut every Nth snapshot JPEG to half its bytes (0 never)");
   sub.add_option("--fps", args->fps, "MJPEG stream frame rate")->capture_default_str();
   return [args]() -> int {
     if (args->scenario.empty() == args->plant_file.empty()) return Fail("camera-sim: give exactly one of --scenario or --plant");
@@ -93,6 +96,7 @@ RunFn SetupCameraSim(CLI::App& sub) {
     options.latency_ms = args->latency_ms;
     options.drop_stream_after = args->drop_stream_after;
     options.fail_every = args->fail_every;
+    options.truncate_snapshot_every = args->truncate_snapshot_every;
     options.stream_fps = args->fps;
     options.user = args->user;
     if (!args->user.empty()) {

@@ -103,6 +103,8 @@ TEST(CameraSimCommand, CaptureThroughVapixSurvivesTheCameraDyingAndResumes) {
       << err;
   EXPECT_NE(Slurp(dir / "profile.yaml").find("table"), std::string::npos);
   EXPECT_NE(out.find("zoom calibration of"), std::string::npos) << out;
+  EXPECT_NE(out.find("command-to-motion latency of virtual"), std::string::npos) << out;
+  EXPECT_NE(Slurp(dir / "profile.yaml").find("motion:\n  start_latency_s: "), std::string::npos);
 
   // An earlier shadow in the output folder.
   { std::ofstream(dir / "out" / "layout.json") << "earlier\n"; }

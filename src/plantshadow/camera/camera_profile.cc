@@ -79,6 +79,14 @@ CameraProfile ReadProfile(const Parser& p, const YAML::Node& doc) {
     profile.readout_resolution = r.AngleDeg("readout_resolution_deg", 0.0);
     r.Finish();
   }
+  if (root.Has("motion")) {
+    MapReader m(p, root.Value("motion"), root.KeyMark("motion"), "motion");
+    profile.motion_start_latency_s = m.RequiredNumber("start_latency_s", " in seconds");
+    if (m.Has("start_latency_median_s")) {
+      profile.motion_start_latency_median_s = m.Number("start_latency_median_s", " in seconds");
+    }
+    m.Finish();
+  }
   root.Finish();
   const Status ok = profile.Check();
   if (!ok.ok()) p.Fail(doc.Mark(), "profile", ok.error().message);
@@ -112,7 +120,22 @@ Status CameraProfile::Check() const {
   if (!(repeatability_range >= 0.0 && readout_resolution >= 0.0) || !(ReadingSigma() > 0.0))
     return MakeError(ErrorCode::kInvalidArgument,
                      "camera profile: repeatability range and readout resolution must be >= 0 and not both 0");
+  const auto latency_ok = [](const std::optional<double>& v) {
+    return !v || (*v >= 0.0 && *v <= kMaxMotionStartLatencyS);
+  };
+  if (!latency_ok(motion_start_latency_s) || !latency_ok(motion_start_latency_median_s) ||
+      (motion_start_latency_median_s && !motion_start_latency_s) ||
+      (motion_start_latency_median_s && *motion_start_latency_median_s > *motion_start_latency_s)) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "camera profile: motion start_latency_s must be in [0, " + Num(kMaxMotionStartLatencyS) +
+                         "] s, and start_latency_median_s (if given) in [0, start_latency_s]");
+  }
   return Status::Ok();
+}
+
+double MotionStartTimeout(const CameraProfile& profile, double unmeasured_s) {
+  if (!profile.motion_start_latency_s) return unmeasured_s;
+  return 2.0 * *profile.motion_start_latency_s + 0.25;
 }
 
 CameraProfile DefaultCameraProfile() {
@@ -161,6 +184,10 @@ std::string ToCameraProfileYaml(const CameraProfile& p) {
       << "\n";
   out << "repeatability:\n  range_at_approach_speed_deg: " << Num(RadToDeg(p.repeatability_range))
       << "\n  readout_resolution_deg: " << Num(RadToDeg(p.readout_resolution)) << "\n";
+  if (p.motion_start_latency_s) {
+    out << "motion:\n  start_latency_s: " << Num(*p.motion_start_latency_s) << "\n";
+    if (p.motion_start_latency_median_s) out << "  start_latency_median_s: " << Num(*p.motion_start_latency_median_s) << "\n";
+  }
   return out.str();
 }
 

@@ -16,9 +16,16 @@
 //   axes: {tilt_slope, tilt_bias_deg, tilt_offset_deg, pan_offset_deg, tilt_axis_offset_deg}
 //   backlash: {pan_deg, tilt_deg}
 //   repeatability: {range_at_approach_speed_deg, readout_resolution_deg}
+//   motion: {start_latency_s, start_latency_median_s}   (optional: measured by calibrate)
+//
+// The motion-start latency is the longest time measured from sending a move to the
+// first position reading that showed motion (wall seconds, the command's and the
+// reading's round trips included). The drivers wait that long for a move to begin
+// before they count readings as rest (rest_wait.h): MotionStartTimeout.
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "plantshadow/camera/zoom_model.h"
@@ -35,6 +42,10 @@ struct CameraProfile {
   double tilt_backlash = 0.0;
   double repeatability_range = 0.0;  // radians, at the approach speed
   double readout_resolution = 0.0;   // radians
+  // Seconds from a move command to the first reading that shows motion: the
+  // largest and the median measured (calibrate); unset if never measured.
+  std::optional<double> motion_start_latency_s;
+  std::optional<double> motion_start_latency_median_s;
 
   // The correction for readings taken after a move toward increasing pan and
   // tilt (the scan's approach): the axes lag by half their backlash.
@@ -45,6 +56,14 @@ struct CameraProfile {
 };
 
 CameraProfile DefaultCameraProfile();
+
+// The drivers' longest wait for a commanded move to begin: twice the profile's
+// measured latency plus 0.25 s (jitter of the camera, the network and a loaded
+// host), or
+// `unmeasured_s` (the drivers' default, 2 s) when the profile has none.
+double MotionStartTimeout(const CameraProfile& profile, double unmeasured_s);
+// Longest latency a profile may state (a camera that takes longer is broken).
+inline constexpr double kMaxMotionStartLatencyS = 30.0;
 
 Result<CameraProfile> ParseCameraProfileYaml(const std::string& text, const std::string& source);
 Result<CameraProfile> LoadCameraProfile(const std::filesystem::path& path);

@@ -56,5 +56,30 @@ TEST(CameraProfile, ErrorsNameFileLineAndField) {
   EXPECT_NE(missing.error().message.find("zoom: missing"), std::string::npos) << missing.error().message;
 }
 
+// The measured motion-start latency: kept through YAML, and what the drivers wait.
+TEST(CameraProfile, MotionStartLatencyRoundTripAndTimeout) {
+  CameraProfile p = DefaultCameraProfile();
+  EXPECT_FALSE(p.motion_start_latency_s.has_value());
+  EXPECT_EQ(ToCameraProfileYaml(p).find("motion:"), std::string::npos);
+  EXPECT_DOUBLE_EQ(MotionStartTimeout(p, 2.0), 2.0);  // unmeasured: the drivers' default
+  p.motion_start_latency_s = 0.62;
+  p.motion_start_latency_median_s = 0.6;
+  auto back = ParseCameraProfileYaml(ToCameraProfileYaml(p), "profile.yaml");
+  ASSERT_TRUE(back.ok()) << back.error().ToString();
+  EXPECT_DOUBLE_EQ(back->motion_start_latency_s.value_or(-1), 0.62);
+  EXPECT_DOUBLE_EQ(back->motion_start_latency_median_s.value_or(-1), 0.6);
+  EXPECT_NEAR(MotionStartTimeout(*back, 2.0), 1.49, 1e-12);
+  const std::string head =
+      "model: x\nzoom: {hfov_wide_deg: 59.2, hfov_tele_deg: 6}\nrepeatability: {range_at_approach_speed_deg: 0.02}\n";
+  auto negative = ParseCameraProfileYaml(head + "motion: {start_latency_s: -0.1}\n", "c.yaml");
+  ASSERT_FALSE(negative.ok());
+  EXPECT_NE(negative.error().message.find("start_latency_s must be in [0, 30] s"), std::string::npos)
+      << negative.error().message;
+  auto no_max = ParseCameraProfileYaml(head + "motion: {start_latency_median_s: 0.3}\n", "c.yaml");
+  ASSERT_FALSE(no_max.ok());
+  EXPECT_NE(no_max.error().message.find("c.yaml:4: motion.start_latency_s: missing"), std::string::npos)
+      << no_max.error().message;
+}
+
 }  // namespace
 }  // namespace plantshadow

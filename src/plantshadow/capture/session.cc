@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "plantshadow/camera/factory/camera_factory.h"
 #include "plantshadow/capture/history_record.h"
 #include "plantshadow/plant/plant_file.h"
 #include "plantshadow/plant/scene_check.h"
@@ -96,7 +97,10 @@ Error CaptureSession::Failed(const Error& error) {
 }
 
 Result<CaptureResult> CaptureSession::Scan(AprilTagDetector& detector) {
-  auto source = MakeCameraSource(plant_, options_.camera);
+  // The profile's measured motion-start latency sets the drivers' wait for a move to begin.
+  CameraRequest camera_request = options_.camera;
+  if (options_.capture.profile) UseCameraProfile(*options_.capture.profile, &camera_request.open);
+  auto source = MakeCameraSource(plant_, camera_request);
   if (!source.ok()) return NothingChanged(source.error());
   auto camera = (*source)(0, 0.0);
   if (!camera.ok()) return NothingChanged(camera.error());

@@ -6,7 +6,7 @@ plantshadow_library(camera_emulator
   SOURCES camera_emulator.cc digest_auth.cc onvif_replies.cc personality.cc
   TESTS camera_emulator_test.cc capture_through_emulator_test.cc digest_auth_test.cc onvif_replies_test.cc
   PUBLIC plantshadow_camera plantshadow_core
-  PRIVATE plantshadow_camera_onvif PkgConfig::HTTPLIB OpenSSL::Crypto pugixml::pugixml opencv_core
+  PRIVATE plantshadow_camera_onvif plantshadow_camera_http PkgConfig::HTTPLIB OpenSSL::Crypto pugixml::pugixml opencv_core
           opencv_imgcodecs Threads::Threads
   TEST_DEPS plantshadow_camera_vapix plantshadow_camera_sim plantshadow_camera_factory plantshadow_plant
-            plantshadow_vision plantshadow_capture)
+            plantshadow_vision plantshadow_capture plantshadow_calibrate CURL::libcurl)

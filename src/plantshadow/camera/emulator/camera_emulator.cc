@@ -55,10 +55,15 @@ bool ParseDouble(const std::string& text, double* out) {
 
 Status CameraEmulatorOptions::Check() const {
   if (port < 0 || port > 65535 || !(time_scale >= 0) || !(latency_ms >= 0) || !(stream_delay_ms >= 0) || drop_stream_after < 0 ||
-      fail_every < 0 || !(stream_fps > 0) || jpeg_quality < 1 || jpeg_quality > 100 || host.empty()) {
+      fail_every < 0 || truncate_snapshot_every < 0 || !(stream_fps > 0) || jpeg_quality < 1 || jpeg_quality > 100 || host.empty()) {
     return MakeError(ErrorCode::kInvalidArgument,
                      "camera emulator options: port 0..65535, time_scale >= 0, latency_ms >= 0, stream_delay_ms >= 0, "
-                     "drop_stream_after >= 0, fail_every >= 0, stream_fps > 0, jpeg_quality 1..100 and a host");
+                     "drop_stream_after >= 0, fail_every >= 0, truncate_snapshot_every >= 0, stream_fps > 0, jpeg_quality 1..100 and a host");
+  }
+  if ((behaviour.digest_algorithm != "MD5" && behaviour.digest_algorithm != "SHA-256") ||
+      !(behaviour.digest_nonce_lifetime_s > 0)) {
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "camera emulator options: digest_algorithm MD5 or SHA-256 and digest_nonce_lifetime_s > 0");
   }
   if (!user.empty() && password.empty()) {
     return MakeError(ErrorCode::kAuth, std::string("camera emulator: --user needs a password in ") +
@@ -78,7 +83,8 @@ class CameraEmulator::Impl {
   Impl(PtzCamera& camera, const CameraEmulatorOptions& options)
       : camera_(camera),
         options_(options),
-        auth_("plantshadow-emulator", options.user, options.password) {}
+        auth_("plantshadow-emulator", options.user, options.password, options.behaviour.digest_nonce_lifetime_s,
+              options.behaviour.digest_algorithm) {}
 
   Status Init();
   void Serve() { server_.listen_after_bind(); }
@@ -116,7 +122,8 @@ class CameraEmulator::Impl {
   bool stopping_ = false;
 
   std::atomic<long> requests_{0}, moves_{0}, injected_{0}, auth_rejections_{0}, frames_streamed_{0},
-      stream_drops_{0}, interrupted_moves_{0}, empty_posts_{0}, double_credentials_{0}, soap_faults_{0};
+      stream_drops_{0}, interrupted_moves_{0}, empty_posts_{0}, double_credentials_{0}, soap_faults_{0},
+      digest_challenges_{0}, stale_nonces_{0}, digest_replays_{0}, snapshots_{0};
   std::atomic<double> camera_time_{0};
   std::atomic<double> compute_s_{0};
 
@@ -188,15 +195,21 @@ class CameraEmulator::Impl {
   Result<PtzPosition> InterruptMove(double now);
   Status GrabInitialFrame();
 
-  bool Authorised(const httplib::Request& req) const {
+  bool Authorised(const httplib::Request& req) {
     if (options_.user.empty()) return true;
     return auth_.Check(req.get_header_value("Authorization"), req.method, req.target, wall_.Now()) ==
            DigestAuthenticator::Outcome::kOk;
   }
+  // A 401 with a fresh challenge (stale=true when the request's only fault was the
+  // nonce's age). The second Check sees what the first saw: it records an nc only
+  // when it accepts.
   void Challenge(const httplib::Request& req, httplib::Response& res) {
     ++auth_rejections_;
+    ++digest_challenges_;
     const auto outcome =
         auth_.Check(req.get_header_value("Authorization"), req.method, req.target, wall_.Now());
+    if (outcome == DigestAuthenticator::Outcome::kStale) ++stale_nonces_;
+    if (outcome == DigestAuthenticator::Outcome::kReplay) ++digest_replays_;
     res.status = 401;
     res.set_header("WWW-Authenticate", auth_.Challenge(wall_.Now(), outcome == DigestAuthenticator::Outcome::kStale));
     res.set_content("Unauthorized", "text/plain");
@@ -362,7 +375,11 @@ void CameraEmulator::Impl::HandlePtzCgi(const httplib::Request& req, httplib::Re
 }
 
 void CameraEmulator::Impl::HandleSnapshot(const httplib::Request&, httplib::Response& res) {
-  res.set_content(Jpeg(), "image/jpeg");
+  std::string jpeg = Jpeg();
+  // A fault: the JPEG cut in half (a camera's encoder or a proxy that gave up).
+  const int every = options_.truncate_snapshot_every;
+  if (every > 0 && ++snapshots_ % every == 0) jpeg.resize(jpeg.size() / 2);
+  res.set_content(jpeg, "image/jpeg");
 }
 
 void CameraEmulator::Impl::HandleStream(const httplib::Request&, httplib::Response& res) {
@@ -491,6 +508,11 @@ bool CameraEmulator::Impl::AuthoriseSoap(const httplib::Request& req, const pugi
   const int token = CheckUsernameToken(Child(doc, "Envelope"), options_.user, options_.password);
   if (token != 0 && req.has_header("Authorization")) ++double_credentials_;
   if (options_.user.empty() || IsPreAuth(action)) return true;
+  if (options_.behaviour.http_digest_only) {  // the token is not even looked at
+    if (Authorised(req)) return true;
+    Challenge(req, res);
+    return false;
+  }
   if (token < 0 || (token == 0 && options_.behaviour.ws_security_only)) {
     ++auth_rejections_;
     SetFault(res, "env:Sender", {"ter:NotAuthorized"}, "Sender not authorized");
@@ -788,6 +810,9 @@ CameraEmulator::Stats CameraEmulator::stats() const {
   s.emulator_compute_s = impl_->compute_s_;
   s.interrupted_moves = impl_->interrupted_moves_;
   s.empty_posts = impl_->empty_posts_;
+  s.digest_challenges = impl_->digest_challenges_;
+  s.stale_nonces = impl_->stale_nonces_;
+  s.digest_replays = impl_->digest_replays_;
   s.double_credentials = impl_->double_credentials_;
   s.soap_faults = impl_->soap_faults_;
   return s;

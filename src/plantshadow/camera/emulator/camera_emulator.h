@@ -60,6 +60,7 @@ struct CameraEmulatorOptions {
   double stream_delay_ms = 0;  // each MJPEG part is written this long after it was taken
   int drop_stream_after = 0;  // 0: never
   int fail_every = 0;         // 0: never
+  int truncate_snapshot_every = 0;  // every Nth snapshot JPEG cut to half its bytes (0: never)
   std::string user;           // empty: no authentication
   std::string password;
   double stream_fps = 25;
@@ -96,6 +97,9 @@ class CameraEmulator {
     long empty_posts = 0;           // SOAP POSTs without a body (libcurl's Digest probe)
     long double_credentials = 0;    // SOAP requests with both HTTP Authorization and a WS-UsernameToken
     long soap_faults = 0;
+    long digest_challenges = 0;     // 401s with a Digest challenge (stale ones included)
+    long stale_nonces = 0;          // of them with stale=true
+    long digest_replays = 0;        // requests whose nc did not grow on its nonce
   };
 
   // Starts serving `camera` (which must outlive the emulator) on a thread of its own.

@@ -9,8 +9,10 @@
 #include <utility>
 #include <vector>
 
+#include <curl/curl.h>
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
+#include <iostream>
 
 #include "plantshadow/camera/camera_uri.h"
 #include "plantshadow/camera/http/http_client.h"
@@ -218,6 +220,50 @@ TEST(CameraEmulatorTest, InjectedFaultsAreSurvivedOrReported) {
   EXPECT_NE(connected.error().message.find("HTTP 500"), std::string::npos) << connected.error().message;
 }
 
+// A snapshot cut short (every 2nd here): the drivers' checked decoding
+// (jpeg_image.h -> vision DecodeImage) refuses it with an error naming the camera,
+// the step and the truncation (OpenCV alone decodes it to grey padding: no tags,
+// no error); the next snapshot is fine again.
+TEST(CameraEmulatorTest, ATruncatedSnapshotIsAClearErrorNotACrash) {
+  auto served = MakeSim();
+  CameraEmulatorOptions faults;
+  faults.truncate_snapshot_every = 2;
+  for (const bool onvif : {false, true}) {
+    auto emulator = StartEmulator(
+        *served, onvif ? CameraEmulatorOptions::Protocol::kOnvif : CameraEmulatorOptions::Protocol::kVapix, faults);
+    std::unique_ptr<PtzCamera> camera;
+    if (onvif) {
+      auto c = std::make_unique<OnvifCamera>("127.0.0.1", emulator->port(), "/onvif/device_service", kUser, kPassword,
+                                             FastOnvif());
+      ASSERT_TRUE(c->Connect().ok());
+      camera = std::move(c);
+    } else {
+      VapixOptions o = FastVapix();
+      o.use_stream = false;
+      auto c = std::make_unique<VapixCamera>("127.0.0.1", emulator->port(), kUser, kPassword, o);
+      ASSERT_TRUE(c->Connect().ok());
+      camera = std::move(c);
+    }
+    int whole = 0, cut = 0;
+    for (int k = 0; k < 4; ++k) {  // every 2nd snapshot is cut: two of each
+      auto frame = camera->GrabFrame();
+      if (frame.ok()) {
+        ++whole;
+        EXPECT_FALSE(frame->image.empty());
+        continue;
+      }
+      ++cut;
+      const std::string& m = frame.error().message;
+      EXPECT_EQ(frame.error().code, ErrorCode::kProtocol);
+      EXPECT_NE(m.find(onvif ? "onvif://operator@127.0.0.1" : "vapix://operator@127.0.0.1"), std::string::npos) << m;
+      EXPECT_NE(m.find("snapshot"), std::string::npos) << m;
+      EXPECT_NE(m.find("truncated JPEG"), std::string::npos) << m;
+    }
+    EXPECT_EQ(whole, 2) << (onvif ? "ONVIF" : "VAPIX");
+    EXPECT_EQ(cut, 2) << (onvif ? "ONVIF" : "VAPIX") << ": a truncated JPEG was taken for a frame";
+  }
+}
+
 TEST(CameraEmulatorTest, NobodyListeningIsATimeoutNamingTheStep) {
   VapixOptions options = FastVapix();
   options.http.max_attempts = 2;
@@ -295,6 +341,63 @@ TEST(CameraEmulatorPersonality, EmptyPostsAndUnknownProfilesAreFaults) {
   ASSERT_FALSE(fault.ok());
   EXPECT_NE(fault.error().message.find("ter:InvalidArgVal / ter:NoProfile"), std::string::npos)
       << fault.error().message;
+}
+
+// A camera that takes only HTTP Digest and answers libcurl's body-less Digest probe
+// with 400: libcurl's own CURLAUTH_DIGEST cannot log in; the driver's Digest
+// (camera/http/http_digest.h) sends every request with its body, answers the 401 on
+// the real request, keeps the nonce (SHA-256, nc counting up) and takes stale=true.
+TEST(CameraEmulatorPersonality, ADigestOnlyCameraThatRefusesTheProbeIsDrivenWithDigest) {
+  auto served = MakeSim();
+  for (const bool advertised : {false, true}) {  // true: says UsernameToken="true" but ignores tokens
+    CameraEmulatorOptions options = WithPersonality("digest-onvif");
+    options.behaviour.digest_nonce_lifetime_s = 0.1;  // stale several times in this test
+    options.behaviour.advertise_username_token = advertised;
+    auto emulator = StartEmulator(*served, CameraEmulatorOptions::Protocol::kOnvif, options);
+    const std::string url = "http://127.0.0.1:" + std::to_string(emulator->port()) + "/onvif/ptz_service";
+    if (!advertised) {
+      // libcurl's own Digest: the probe goes without the body and is refused.
+      CURL* curl = curl_easy_init();
+      const std::string body = SoapBodyOf("<tptz:GetNodes/>");
+      curl_easy_setopt(curl, CURLOPT_URL, url.c_str());
+      curl_easy_setopt(curl, CURLOPT_USERNAME, kUser);
+      curl_easy_setopt(curl, CURLOPT_PASSWORD, kPassword);
+      curl_easy_setopt(curl, CURLOPT_HTTPAUTH, static_cast<long>(CURLAUTH_DIGEST));
+      curl_easy_setopt(curl, CURLOPT_POSTFIELDS, body.c_str());
+      curl_easy_setopt(curl, CURLOPT_WRITEFUNCTION, +[](char*, std::size_t a, std::size_t b, void*) { return a * b; });
+      ASSERT_EQ(curl_easy_perform(curl), CURLE_OK);
+      long status = 0;
+      curl_easy_getinfo(curl, CURLINFO_RESPONSE_CODE, &status);
+      curl_easy_cleanup(curl);
+      EXPECT_EQ(status, 400) << "libcurl's Digest probe was not refused: the personality tests nothing";
+      EXPECT_EQ(emulator->stats().empty_posts, 1);
+    }
+    const long empty_before = emulator->stats().empty_posts;
+    OnvifCamera camera("127.0.0.1", emulator->port(), "/onvif/device_service", kUser, kPassword, FastOnvif());
+    const Status connected = camera.Connect();
+    ASSERT_TRUE(connected.ok()) << connected.error().ToString();
+    EXPECT_FALSE(camera.uses_ws_security());
+    const std::vector<PtzPosition> targets = Targets(TestPlant());
+    for (const PtzPosition& target : targets) {
+      ASSERT_TRUE(camera.MoveAbsolute(target, 1.0).ok());
+      std::this_thread::sleep_for(std::chrono::milliseconds(150));  // the nonce goes stale meanwhile
+      ASSERT_TRUE(camera.GrabFrame().ok());  // the snapshot GET with Digest too
+      auto at = camera.GetPosition();
+      ASSERT_TRUE(at.ok());
+      EXPECT_NEAR(at->pan, target.pan, DegToRad(0.01));
+    }
+    const CameraEmulator::Stats stats = emulator->stats();
+    EXPECT_EQ(stats.empty_posts - empty_before, 0) << "a body-less probe reached the camera";
+    EXPECT_EQ(stats.double_credentials, 0);
+    EXPECT_EQ(stats.digest_replays, 0) << "an nc was sent twice on one nonce";
+    EXPECT_GE(stats.stale_nonces, 3) << "the nonce was not kept across requests";
+    // One challenge to start (to the first request with credentials, or to the token
+    // the camera ignored, kept by the client), then one per stale nonce.
+    EXPECT_LE(stats.digest_challenges, stats.stale_nonces + 2);
+    std::cout << "digest-onvif (UsernameToken advertised " << advertised << "): " << stats.requests
+              << " requests, " << stats.digest_challenges << " challenges, " << stats.stale_nonces
+              << " stale\n";
+  }
 }
 
 // Non-blocking moves: a command during a move wins from where the camera is (the
@@ -389,6 +492,8 @@ INSTANTIATE_TEST_SUITE_P(
     Personalities, NpmOnvifClients,
     ::testing::Values(NpmCase{"blocking", "check_emulator.js"}, NpmCase{"axis-onvif", "check_emulator.js"},
                       NpmCase{"generic-onvif", "check_emulator.js"}, NpmCase{"strict-onvif", "check_emulator.js"},
+                      // node-onvif sends SOAP with WS-Security only (no HTTP Digest): it cannot talk to digest-onvif.
+                      NpmCase{"digest-onvif", "check_emulator.js"},
                       NpmCase{"blocking", "check_node_onvif.js"}, NpmCase{"axis-onvif", "check_node_onvif.js"},
                       NpmCase{"generic-onvif", "check_node_onvif.js"}, NpmCase{"strict-onvif", "check_node_onvif.js"}),
     [](const auto& param_info) {

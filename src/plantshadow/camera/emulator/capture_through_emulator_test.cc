@@ -13,7 +13,9 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "plantshadow/calibrate/motion_latency.h"
 #include "plantshadow/camera/camera_uri.h"
+#include "plantshadow/camera/emulator/personality.h"
 #include "plantshadow/camera/sim/sim_ptz_camera.h"
 #include "plantshadow/capture/capture.h"
 #include "plantshadow/camera/factory/camera_factory.h"
@@ -138,6 +140,7 @@ struct CaptureRun {
   CameraEmulator::Stats stats;
   double wall_s = 0;
   int short_warnings = 0;  // "stopped ... short of the target" on stderr
+  double latency_s = 0;    // the command-to-motion latency calibrate measured (on a twin)
   onvif_schema_test::SchemaReport schema;  // ONVIF: every request and reply of the capture
 };
 
@@ -156,6 +159,29 @@ onvif_schema_test::SchemaReport CheckSchemas(const std::vector<std::string>& mes
   return report;
 }
 
+// The personality's command-to-motion latency as `calibrate` measures it, on a twin
+// of the served camera (the capture's own virtual camera keeps its move history, so
+// that its capture is comparable with the direct one).
+MotionLatencyResult MeasureLatencyOnTwin(const Plant& plant, const CameraEmulatorOptions& options, bool onvif) {
+  auto twin = SimPtzCamera::Create(plant);
+  PS_CHECK(twin.ok(), "sim camera");
+  auto emulator = Serve(**twin, onvif ? CameraEmulatorOptions::Protocol::kOnvif : CameraEmulatorOptions::Protocol::kVapix,
+                        options);
+  ::setenv(kCameraPasswordEnv, kCapturePassword, 1);
+  auto camera = OpenCamera(plant, Uri(onvif ? "onvif" : "vapix", *emulator), FastDrivers());
+  ::unsetenv(kCameraPasswordEnv);
+  PS_CHECK(camera.ok(), camera.ok() ? "" : camera.error().ToString());
+  MotionLatencyOptions latency_options;
+  latency_options.moves = 3;
+  latency_options.poll_interval_s = 0.001;
+  auto latency = MeasureMotionLatency(**camera, latency_options);
+  PS_CHECK(latency.ok(), latency.ok() ? "" : latency.error().ToString());
+  std::cout << "latency samples (ms):";
+  for (double s : latency->samples_s) std::cout << " " << s * 1000;
+  std::cout << "\n";
+  return *latency;
+}
+
 CaptureRun CaptureThrough(const std::string& personality_name) {
   const Plant plant = PaperLine();
   auto served = SimPtzCamera::Create(plant);
@@ -166,12 +192,16 @@ CaptureRun CaptureThrough(const std::string& personality_name) {
   CameraEmulatorOptions options;
   options.behaviour = personality.behaviour;
   const bool onvif = personality.onvif || personality_name == "blocking-onvif";
+  // The drivers wait for a move to begin as long as the calibrated profile says.
+  const MotionLatencyResult latency = MeasureLatencyOnTwin(plant, options, onvif);
+  OpenCameraOptions drivers = FastDrivers();
+  UseCameraProfile(latency.ApplyTo(DefaultCameraProfile()), &drivers);
   options.record_soap = onvif;
   auto emulator = Serve(**served, onvif ? CameraEmulatorOptions::Protocol::kOnvif
                                         : CameraEmulatorOptions::Protocol::kVapix,
                         options);
   ::setenv(kCameraPasswordEnv, kCapturePassword, 1);
-  auto camera = OpenCamera(plant, Uri(onvif ? "onvif" : "vapix", *emulator), FastDrivers());
+  auto camera = OpenCamera(plant, Uri(onvif ? "onvif" : "vapix", *emulator), drivers);
   ::unsetenv(kCameraPasswordEnv);
   PS_CHECK(camera.ok(), camera.ok() ? "" : camera.error().ToString());
   PS_CHECK((*camera)->Describe().find(kCapturePassword) == std::string::npos, "the password leaked");
@@ -181,7 +211,7 @@ CaptureRun CaptureThrough(const std::string& personality_name) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const std::string log = ::testing::internal::GetCapturedStderr();
   PS_CHECK(capture.ok(), capture.ok() ? "" : capture.error().ToString());
-  CaptureRun run{std::move(*capture), emulator->stats(), wall, 0, {}};
+  CaptureRun run{std::move(*capture), emulator->stats(), wall, 0, latency.max_s, {}};
   if (onvif) run.schema = CheckSchemas(emulator->RecordedSoap(), personality_name);
   for (std::size_t at = log.find("short of the target"); at != std::string::npos;
        at = log.find("short of the target", at + 1)) {
@@ -212,8 +242,20 @@ TEST_P(CaptureThroughEmulator, GivesTheSamePosesAsTheVirtualCameraDirectly) {
   EXPECT_EQ(ObservationsToJson(run.capture.observations).find(kCapturePassword), std::string::npos);
   EXPECT_EQ(run.short_warnings, 0);
   EXPECT_EQ(run.stats.double_credentials, 0);
-  if (name == "strict-onvif" || name == "axis-onvif") {
+  // The measured latency covers the personality's start delay (played back at time scale 0.005).
+  const double delay = name.rfind("blocking", 0) == 0 ? 0.0 : FindPersonality(name).value().behaviour.motion_start_delay_s;
+  EXPECT_GE(run.latency_s, 0.5 * 0.005 * delay) << "the measurement missed the start delay";
+  std::cout << name << ": measured command-to-motion latency " << run.latency_s * 1000 << " ms (start delay "
+            << 5 * delay << " ms wall)\n";
+  if (name == "strict-onvif" || name == "axis-onvif" || name == "digest-onvif") {
     EXPECT_EQ(run.stats.empty_posts, 0) << "a body-less Digest probe reached the camera";
+  }
+  if (name == "digest-onvif") {  // HTTP Digest only, SHA-256, nonces stale after 2 s
+    EXPECT_EQ(run.stats.digest_replays, 0);
+    EXPECT_GT(run.stats.stale_nonces, 0) << "the capture should outlive a nonce";
+    EXPECT_LE(run.stats.digest_challenges, run.stats.stale_nonces + 2) << "the nonce was not kept";
+    std::cout << name << ": " << run.stats.digest_challenges << " Digest challenges, " << run.stats.stale_nonces
+              << " of them stale\n";
   }
   EXPECT_EQ(run.stats.interrupted_moves, 0) << "a command cut the previous move short";
   if (onvif) {
@@ -235,7 +277,7 @@ TEST_P(CaptureThroughEmulator, GivesTheSamePosesAsTheVirtualCameraDirectly) {
 
 INSTANTIATE_TEST_SUITE_P(Personalities, CaptureThroughEmulator,
                          ::testing::Values("blocking", "axis-m5525e-vapix", "blocking-onvif", "axis-onvif",
-                                           "generic-onvif", "strict-onvif"),
+                                           "generic-onvif", "strict-onvif", "digest-onvif"),
                          [](const auto& param_info) {
                            std::string n = param_info.param;
                            for (char& c : n) {

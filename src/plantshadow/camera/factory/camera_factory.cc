@@ -39,6 +39,11 @@ Status OpenCameraOptions::Check() const {
   return Status::Ok();
 }
 
+void UseCameraProfile(const CameraProfile& profile, OpenCameraOptions* options) {
+  options->vapix.motion_start_timeout_s = MotionStartTimeout(profile, options->vapix.motion_start_timeout_s);
+  options->onvif.motion_start_timeout_s = MotionStartTimeout(profile, options->onvif.motion_start_timeout_s);
+}
+
 Result<std::unique_ptr<PtzCamera>> OpenCamera(const Plant& plant, const std::string& uri,
                                               const OpenCameraOptions& options) {
   PS_RETURN_IF_ERROR(options.Check());

@@ -27,6 +27,7 @@
 #include <optional>
 #include <string>
 
+#include "plantshadow/camera/camera_profile.h"
 #include "plantshadow/camera/onvif/onvif_camera.h"
 #include "plantshadow/camera/ptz_camera.h"
 #include "plantshadow/camera/vapix/vapix_camera.h"
@@ -46,6 +47,11 @@ struct OpenCameraOptions {
 
 Result<std::unique_ptr<PtzCamera>> OpenCamera(const Plant& plant, const std::string& uri,
                                               const OpenCameraOptions& options);
+
+// What the drivers take from a camera profile: the wait for a move to begin
+// (MotionStartTimeout: twice the measured command-to-motion latency + 0.25 s; the
+// drivers' own default when the profile has no measurement).
+void UseCameraProfile(const CameraProfile& profile, OpenCameraOptions* options);
 
 // The same with default driver options (what `capture` uses unless told otherwise).
 Result<std::unique_ptr<PtzCamera>> OpenCamera(const Plant& plant, const std::string& uri,

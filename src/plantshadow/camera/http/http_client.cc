@@ -65,9 +65,14 @@ std::string AuthNote(const HttpResponse& response) {
   if (values.empty()) return "; the camera sent no WWW-Authenticate challenge";
   const AuthenticateHeaders parsed = ParseWwwAuthenticate(values);
   if (!parsed.digest.empty()) return "";
+  // Remote text: at most a few names, each cut short.
   std::string schemes;
-  for (const std::string& s : parsed.schemes) schemes += (schemes.empty() ? "" : ", ") + s;
-  for (const std::string& a : parsed.unsupported_algorithms) schemes += " (Digest algorithm " + Redact(a.substr(0, 40)) + ")";
+  for (std::size_t k = 0; k < parsed.schemes.size() && k < 4; ++k) {
+    schemes += (schemes.empty() ? "" : ", ") + Redact(parsed.schemes[k].substr(0, 20));
+  }
+  if (!parsed.unsupported_algorithms.empty()) {
+    schemes += " (Digest algorithm " + Redact(parsed.unsupported_algorithms[0].substr(0, 20)) + ")";
+  }
   return "; the camera offers " + (schemes.empty() ? std::string("no scheme") : schemes) +
          ", not HTTP Digest with MD5 or SHA-256 (Basic only over https with allow_basic)";
 }

@@ -1,5 +1,8 @@
 #include "plantshadow/camera/http/http_digest.h"
 
+#include <random>
+#include <string>
+
 #include <gtest/gtest.h>
 
 namespace plantshadow {
@@ -138,6 +141,39 @@ TEST(HttpDigest, RequestTargetsAndOrigins) {
   EXPECT_EQ(DigestHashHex(DigestAlgorithm::kMd5, ""), "d41d8cd98f00b204e9800998ecf8427e");
   EXPECT_EQ(DigestHashHex(DigestAlgorithm::kSha256, "abc"),
             "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+}
+
+// A camera's WWW-Authenticate is remote input: 3000 mutants (bytes flipped, cut,
+// duplicated, quotes and commas inserted; fixed seed) parse without a crash or a
+// hang, and whatever challenge is chosen gives a well-formed Authorization.
+TEST(HttpDigest, MutatedChallengesNeverCrash) {
+  const std::vector<std::string> seeds = {kRfcChallenges[0], kRfcChallenges[1],
+                                          "Basic realm=\"cam\", Digest realm=\"cam\", nonce=\"n\", qop=auth, stale=true",
+                                          "Digest realm=\"a \\\"b\\\"\", nonce=x, algorithm=SHA-256-sess, userhash=true"};
+  std::mt19937 rng(20261217);
+  int chosen = 0;
+  for (int k = 0; k < 3000; ++k) {
+    std::string m = seeds[static_cast<std::size_t>(k) % seeds.size()];
+    const int edits = 1 + static_cast<int>(rng() % 8);
+    for (int e = 0; e < edits && !m.empty(); ++e) {
+      const std::size_t at = rng() % m.size();
+      switch (rng() % 5) {
+        case 0: m[at] = static_cast<char>(rng() % 256); break;
+        case 1: m.erase(at, 1 + rng() % 8); break;
+        case 2: m.insert(at, m.substr(at, rng() % 40)); break;
+        case 3: m.insert(at, 1, "\",=\\ "[rng() % 5]); break;
+        default: m.resize(at); break;
+      }
+    }
+    const AuthenticateHeaders parsed = ParseWwwAuthenticate({m});
+    if (const auto c = ChooseDigestChallenge(parsed)) {
+      ++chosen;
+      const std::string header = DigestAuthorization(*c, "u", "p", {"POST", "/x", "<b/>", 1, "cn"});
+      EXPECT_EQ(header.rfind("Digest ", 0), 0u);
+      EXPECT_NE(header.find("response=\""), std::string::npos);
+    }
+  }
+  EXPECT_GT(chosen, 300) << "the mutants hardly ever kept a challenge: the test says little";
 }
 
 }  // namespace
