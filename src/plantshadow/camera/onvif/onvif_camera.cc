@@ -325,6 +325,15 @@ Result<PtzPosition> OnvifCamera::StatusToPosition(const OnvifStatus& s) const {
     return MakeError(ErrorCode::kProtocol,
                      "camera " + name_ + ": GetStatus: position in unsupported space '" + space + "'");
   }
+  // A reading no camera can give is not believed (the generic space is -1..1; a
+  // little slack for rounding).
+  const bool degrees = space == kPanTiltSphericalDegrees;
+  if (degrees ? (std::abs(s.pan_tilt_x) > 360 || std::abs(s.pan_tilt_y) > 180)
+              : (std::abs(s.pan_tilt_x) > 1.01 || std::abs(s.pan_tilt_y) > 1.01)) {
+    return MakeError(ErrorCode::kProtocol, "camera " + name_ + ": GetStatus: PanTilt x=" + Num(s.pan_tilt_x) +
+                                               " y=" + Num(s.pan_tilt_y) + " is outside " +
+                                               (degrees ? "|x| <= 360, |y| <= 180 deg" : "the generic space -1..1"));
+  }
   PtzPosition p;
   if (space == kPanTiltSphericalDegrees) {
     p.pan = s.pan_tilt_x * kDeg;

@@ -1,5 +1,8 @@
 #include "plantshadow/camera/onvif/onvif_soap.h"
 
+#include <charconv>
+#include <cmath>
+
 #include <cstring>
 
 #include "plantshadow/core/log.h"
@@ -152,6 +155,20 @@ OnvifMoveState MoveStateOf(const std::string& pan_tilt, const std::string& zoom)
   return any && idle ? OnvifMoveState::kIdle : OnvifMoveState::kUnknown;
 }
 
+// An xs:float attribute as a finite number (pugixml's as_double reads "abc" as 0).
+Result<double> StatusNumber(pugi::xml_attribute attribute, const std::string& what) {
+  std::string text = attribute.as_string();
+  const auto first = text.find_first_not_of(" \t\r\n");
+  text = first == std::string::npos ? "" : text.substr(first, text.find_last_not_of(" \t\r\n") - first + 1);
+  double v = 0;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || ec != std::errc() || ptr != text.data() + text.size() || !std::isfinite(v)) {
+    return MakeError(ErrorCode::kProtocol, "GetStatus: " + what + "='" + TruncateText(text, 40) +
+                                               "' is not a finite number");
+  }
+  return v;
+}
+
 }  // namespace
 
 Result<OnvifStatus> ParsePtzStatus(const pugi::xml_document& doc) {
@@ -165,12 +182,18 @@ Result<OnvifStatus> ParsePtzStatus(const pugi::xml_document& doc) {
     return MakeError(ErrorCode::kProtocol,
                      "GetStatus: PTZStatus/Position needs PanTilt x and y (the driver measures by position)");
   }
-  out.pan_tilt_x = pan_tilt.attribute("x").as_double();
-  out.pan_tilt_y = pan_tilt.attribute("y").as_double();
+  auto x = StatusNumber(pan_tilt.attribute("x"), "PanTilt x");
+  if (!x.ok()) return x.error();
+  auto y = StatusNumber(pan_tilt.attribute("y"), "PanTilt y");
+  if (!y.ok()) return y.error();
+  out.pan_tilt_x = *x;
+  out.pan_tilt_y = *y;
   out.pan_tilt_space = pan_tilt.attribute("space").as_string();
   if (zoom && zoom.attribute("x")) {
     out.has_zoom = true;
-    out.zoom_x = zoom.attribute("x").as_double();
+    auto zx = StatusNumber(zoom.attribute("x"), "Zoom x");
+    if (!zx.ok()) return zx.error();
+    out.zoom_x = *zx;
     out.zoom_space = zoom.attribute("space").as_string();
   }
   const pugi::xml_node move = Child(status, "MoveStatus");

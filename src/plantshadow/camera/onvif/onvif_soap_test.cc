@@ -78,6 +78,19 @@ TEST(OnvifSoap, ReadsProfilesOptionsAndStatusWithAnyPrefix) {
   EXPECT_EQ(s->pan_tilt_space, kPanTiltSphericalDegrees);
   auto missing = ParseSoapReply(Wrap("<tptz:GetStatusResponse><tptz:PTZStatus/></tptz:GetStatusResponse>"), "x");
   EXPECT_EQ(ParsePtzStatus(**missing).error().code, ErrorCode::kProtocol);
+  // pugixml reads "abc" as 0 and "nan" as NaN: refused, never taken for a position.
+  for (const char* bad : {"abc", "nan", "inf", "", "1e999"}) {
+    auto reply = ParseSoapReply(Wrap("<tptz:GetStatusResponse><tptz:PTZStatus><tt:Position><tt:PanTilt x=\"" +
+                                     std::string(bad) + "\" y=\"0.5\"/></tt:Position></tptz:PTZStatus>"
+                                     "</tptz:GetStatusResponse>"),
+                                "GetStatus");
+    ASSERT_TRUE(reply.ok());
+    auto parsed_bad = ParsePtzStatus(**reply);
+    ASSERT_FALSE(parsed_bad.ok()) << bad;
+    EXPECT_NE(parsed_bad.error().message.find("PanTilt x='" + std::string(bad) + "' is not a finite number"),
+              std::string::npos)
+        << parsed_bad.error().message;
+  }
 }
 
 // A pan-tilt-only camera (no Zoom), MoveStatus UNKNOWN or absent, whitespace around

@@ -92,6 +92,14 @@ Result<PtzPosition> ParseVapixPosition(const std::string& body) {
   if (!tilt.ok()) return tilt.error();
   auto zoom = Number(*kv, "zoom", what);
   if (!zoom.ok()) return zoom.error();
+  // A reading no camera can give is not believed (VAPIX: pan -180..180, tilt within
+  // +-180, zoom 1..9999; the margins allow other models, not absurd values).
+  if (std::abs(*pan) > 360 || std::abs(*tilt) > 180 || *zoom < 0 || *zoom > 99999) {
+    return MakeError(ErrorCode::kProtocol, what + ": pan=" + kv->at("pan") + " tilt=" + kv->at("tilt") + " zoom=" +
+                                               kv->at("zoom") +
+                                               " is no camera position (expected |pan| <= 360, |tilt| <= 180 deg, "
+                                               "zoom 0..99999)");
+  }
   return PtzPosition{DegToRad(*pan), DegToRad(*tilt), *zoom};
 }
 

@@ -45,6 +45,14 @@ TEST(VapixProtocol, PositionErrorsAreTypedAndNameTheField) {
   EXPECT_EQ(refused.error().code, ErrorCode::kCamera);
   EXPECT_NE(refused.error().message.find("camera 1 not available"), std::string::npos);
   EXPECT_EQ(ParseVapixPosition("garbage line\n").error().code, ErrorCode::kProtocol);
+  // Finite but absurd (issue 17: nothing absurd believed).
+  auto absurd = ParseVapixPosition("pan=1e30\ntilt=-30\nzoom=1\n");
+  ASSERT_FALSE(absurd.ok());
+  EXPECT_EQ(absurd.error().code, ErrorCode::kProtocol);
+  EXPECT_NE(absurd.error().message.find("pan=1e30 tilt=-30 zoom=1 is no camera position"), std::string::npos)
+      << absurd.error().message;
+  EXPECT_FALSE(ParseVapixPosition("pan=10\ntilt=-200\nzoom=1\n").ok());
+  EXPECT_TRUE(ParseVapixPosition("pan=180\ntilt=-90\nzoom=9999\n").ok());
 }
 
 TEST(VapixProtocol, ParsesLimitsAndEndlessPan) {
