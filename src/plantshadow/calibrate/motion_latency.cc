@@ -38,9 +38,10 @@ Result<double> TimeToFirstMotion(PtzCamera& camera, const PtzPosition& rest, con
     const double t = clock.Now();
     if (!SamePosition(*p, rest)) return t - t0;
     if (t - t0 > options.timeout_s) {
-      return MakeError(ErrorCode::kTimeout, "calibrate: camera " + camera.Describe() + " showed no motion within " +
-                                                Seconds(options.timeout_s) + " s of the command to " +
-                                                FormatPosition(target) + " (still at " + FormatPosition(*p) + ")");
+      return MakeError(ErrorCode::kTimeout, "calibrate: camera " + camera.Describe() +
+                                                " showed no motion within " + Seconds(options.timeout_s) +
+                                                " s of the command to " + FormatPosition(target) +
+                                                " (still at " + FormatPosition(*p) + ")");
     }
     clock.SleepFor(options.poll_interval_s);
   }
@@ -49,11 +50,12 @@ Result<double> TimeToFirstMotion(PtzCamera& camera, const PtzPosition& rest, con
 }  // namespace
 
 Status MotionLatencyOptions::Check() const {
-  if (moves < 1 || !(step_deg > 0 && step_deg <= 90) || !(speed > 0 && speed <= 1) || !(poll_interval_s > 0) ||
-      !(timeout_s > 0)) {
-    return MakeError(ErrorCode::kInvalidArgument,
-                     "MotionLatencyOptions: moves >= 1, step_deg in (0, 90], speed in (0, 1], poll_interval_s > 0 "
-                     "and timeout_s > 0 are required");
+  if (moves < 1 || !(step_deg > 0 && step_deg <= 90) || !(speed > 0 && speed <= 1) ||
+      !(poll_interval_s > 0) || !(timeout_s > 0)) {
+    return MakeError(
+        ErrorCode::kInvalidArgument,
+        "MotionLatencyOptions: moves >= 1, step_deg in (0, 90], speed in (0, 1], poll_interval_s > 0 "
+        "and timeout_s > 0 are required");
   }
   return Status::Ok();
 }

@@ -1,11 +1,11 @@
 #include "plantshadow/calibrate/motion_latency.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <iostream>
 #include <memory>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "plantshadow/camera/emulator/camera_emulator.h"
 #include "plantshadow/camera/emulator/personality.h"
@@ -38,7 +38,8 @@ ServedCamera Serve(const std::string& personality) {
   const Personality p = FindPersonality(personality).value();
   s.onvif = p.onvif;
   CameraEmulatorOptions options;
-  options.protocol = p.onvif ? CameraEmulatorOptions::Protocol::kOnvif : CameraEmulatorOptions::Protocol::kVapix;
+  options.protocol =
+      p.onvif ? CameraEmulatorOptions::Protocol::kOnvif : CameraEmulatorOptions::Protocol::kVapix;
   options.behaviour = p.behaviour;
   options.user = kLatencyUser;
   options.password = kLatencyPassword;
@@ -65,7 +66,8 @@ std::unique_ptr<PtzCamera> Driver(const ServedCamera& s, double start_timeout_s)
   o.poll_interval_s = 0.005;
   o.settle_delay_s = 0.0;
   o.motion_start_timeout_s = start_timeout_s;
-  auto camera = std::make_unique<VapixCamera>("127.0.0.1", s.emulator->port(), kLatencyUser, kLatencyPassword, o);
+  auto camera =
+      std::make_unique<VapixCamera>("127.0.0.1", s.emulator->port(), kLatencyUser, kLatencyPassword, o);
   PS_CHECK(camera->Connect().ok(), "VAPIX connect");
   return camera;
 }
@@ -89,7 +91,8 @@ int MovesOffTarget(PtzCamera& camera, int moves, int* short_warnings) {
   }
   const std::string log = ::testing::internal::GetCapturedStderr();
   *short_warnings = 0;
-  for (auto at = log.find("short of the target"); at != std::string::npos; at = log.find("short of the target", at + 1))
+  for (auto at = log.find("short of the target"); at != std::string::npos;
+       at = log.find("short of the target", at + 1))
     ++*short_warnings;
   return off;
 }
@@ -133,8 +136,8 @@ TEST_P(MotionLatencyAgainstPersonalities, MeasuredLatencyKeepsTheDriversWaitingF
 }
 
 INSTANTIATE_TEST_SUITE_P(Delays, MotionLatencyAgainstPersonalities,
-                         ::testing::Values(LatencyCase{"axis-m5525e-vapix", 0.3}, LatencyCase{"axis-onvif", 0.6},
-                                           LatencyCase{"strict-onvif", 1.0}),
+                         ::testing::Values(LatencyCase{"axis-m5525e-vapix", 0.3},
+                                           LatencyCase{"axis-onvif", 0.6}, LatencyCase{"strict-onvif", 1.0}),
                          [](const auto& param_info) {
                            std::string n = param_info.param.personality;
                            for (char& ch : n) {

@@ -27,7 +27,9 @@ std::optional<DigestAlgorithm> AlgorithmFromName(const std::string& name) {
   return std::nullopt;
 }
 
-bool IsSha256(DigestAlgorithm a) { return a == DigestAlgorithm::kSha256 || a == DigestAlgorithm::kSha256Sess; }
+bool IsSha256(DigestAlgorithm a) {
+  return a == DigestAlgorithm::kSha256 || a == DigestAlgorithm::kSha256Sess;
+}
 bool IsSess(DigestAlgorithm a) { return a == DigestAlgorithm::kMd5Sess || a == DigestAlgorithm::kSha256Sess; }
 
 // One challenge of a WWW-Authenticate value: its scheme and auth-params.
@@ -139,10 +141,14 @@ const char* QopFor(const DigestChallenge& c) {
 
 const char* DigestAlgorithmName(DigestAlgorithm algorithm) {
   switch (algorithm) {
-    case DigestAlgorithm::kMd5: return "MD5";
-    case DigestAlgorithm::kMd5Sess: return "MD5-sess";
-    case DigestAlgorithm::kSha256: return "SHA-256";
-    case DigestAlgorithm::kSha256Sess: return "SHA-256-sess";
+    case DigestAlgorithm::kMd5:
+      return "MD5";
+    case DigestAlgorithm::kMd5Sess:
+      return "MD5-sess";
+    case DigestAlgorithm::kSha256:
+      return "SHA-256";
+    case DigestAlgorithm::kSha256Sess:
+      return "SHA-256-sess";
   }
   return "MD5";
 }
@@ -211,8 +217,8 @@ std::optional<DigestChallenge> ChooseDigestChallenge(const AuthenticateHeaders& 
   return best;
 }
 
-std::string DigestResponse(const DigestChallenge& challenge, const std::string& user, const std::string& password,
-                           const DigestRequest& request) {
+std::string DigestResponse(const DigestChallenge& challenge, const std::string& user,
+                           const std::string& password, const DigestRequest& request) {
   const DigestAlgorithm alg = challenge.algorithm;
   const std::string nc = Hex8(request.nc);
   std::string ha1 = DigestHashHex(alg, user + ":" + challenge.realm + ":" + password);
@@ -222,7 +228,8 @@ std::string DigestResponse(const DigestChallenge& challenge, const std::string& 
   if (qop != nullptr && std::string_view(qop) == "auth-int") a2 += ":" + DigestHashHex(alg, request.body);
   const std::string ha2 = DigestHashHex(alg, a2);
   if (qop == nullptr) return DigestHashHex(alg, ha1 + ":" + challenge.nonce + ":" + ha2);
-  return DigestHashHex(alg, ha1 + ":" + challenge.nonce + ":" + nc + ":" + request.cnonce + ":" + qop + ":" + ha2);
+  return DigestHashHex(alg,
+                       ha1 + ":" + challenge.nonce + ":" + nc + ":" + request.cnonce + ":" + qop + ":" + ha2);
 }
 
 std::string DigestAuthorization(const DigestChallenge& challenge, const std::string& user,
@@ -251,8 +258,9 @@ void DigestSession::Reset(DigestChallenge challenge) {
   nc_ = 0;
 }
 
-std::string DigestSession::Authorize(const std::string& user, const std::string& password, const std::string& method,
-                                     const std::string& uri, std::string_view body) {
+std::string DigestSession::Authorize(const std::string& user, const std::string& password,
+                                     const std::string& method, const std::string& uri,
+                                     std::string_view body) {
   DigestRequest request{method, uri, body, ++nc_, RandomCnonce()};
   return DigestAuthorization(*challenge_, user, password, request);
 }

@@ -72,8 +72,8 @@ struct DigestRequest {
 
 // The response value (the formula above). qop: "auth" when offered, else
 // "auth-int" when that is offered, else none.
-std::string DigestResponse(const DigestChallenge& challenge, const std::string& user, const std::string& password,
-                           const DigestRequest& request);
+std::string DigestResponse(const DigestChallenge& challenge, const std::string& user,
+                           const std::string& password, const DigestRequest& request);
 // The whole Authorization header value: `Digest username="...", ...`.
 std::string DigestAuthorization(const DigestChallenge& challenge, const std::string& user,
                                 const std::string& password, const DigestRequest& request);

@@ -1,9 +1,9 @@
 #include "plantshadow/camera/http/http_digest.h"
 
+#include <gtest/gtest.h>
+
 #include <random>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace plantshadow {
 namespace {
@@ -11,9 +11,11 @@ namespace {
 // RFC 7616 section 3.9.1: the same request answered with SHA-256 and with MD5.
 constexpr const char* kRfcChallenges[] = {
     "Digest realm=\"http-auth@example.org\", qop=\"auth, auth-int\", algorithm=SHA-256, "
-    "nonce=\"7ypf/xlj9XXwfDPEoM4URrv/xwf94BcCAzFZH4GiTo0v\", opaque=\"FQhe/qaU925kfnzjCev0ciny7QMkPqMAFRtzCUYo5tdS\"",
+    "nonce=\"7ypf/xlj9XXwfDPEoM4URrv/xwf94BcCAzFZH4GiTo0v\", "
+    "opaque=\"FQhe/qaU925kfnzjCev0ciny7QMkPqMAFRtzCUYo5tdS\"",
     "Digest realm=\"http-auth@example.org\", qop=\"auth, auth-int\", algorithm=MD5, "
-    "nonce=\"7ypf/xlj9XXwfDPEoM4URrv/xwf94BcCAzFZH4GiTo0v\", opaque=\"FQhe/qaU925kfnzjCev0ciny7QMkPqMAFRtzCUYo5tdS\""};
+    "nonce=\"7ypf/xlj9XXwfDPEoM4URrv/xwf94BcCAzFZH4GiTo0v\", "
+    "opaque=\"FQhe/qaU925kfnzjCev0ciny7QMkPqMAFRtzCUYo5tdS\""};
 constexpr const char* kRfcCnonce = "f2/wE4q74E6zIJEtWaHKaf5wv/H5QzzpXusqGemxURZJ";
 
 DigestChallenge RfcChallenge(int which) {
@@ -50,11 +52,13 @@ TEST(HttpDigest, RfcWorkedExampleWithSha256AndMd5) {
 
 TEST(HttpDigest, Rfc2617ExampleAndTheOtherForms) {
   // RFC 2617 section 3.5.
-  const auto parsed = ParseWwwAuthenticate({"Digest realm=\"testrealm@host.com\", qop=\"auth,auth-int\", "
-                                            "nonce=\"dcd98b7102dd2f0e8b11d0f600bfb0c093\", "
-                                            "opaque=\"5ccc069c403ebaf9f0171e9517f40e41\""});
+  const auto parsed =
+      ParseWwwAuthenticate({"Digest realm=\"testrealm@host.com\", qop=\"auth,auth-int\", "
+                            "nonce=\"dcd98b7102dd2f0e8b11d0f600bfb0c093\", "
+                            "opaque=\"5ccc069c403ebaf9f0171e9517f40e41\""});
   ASSERT_EQ(parsed.digest.size(), 1u);
-  EXPECT_EQ(DigestResponse(parsed.digest[0], "Mufasa", "Circle Of Life", {"GET", "/dir/index.html", "", 1, "0a4f113b"}),
+  EXPECT_EQ(DigestResponse(parsed.digest[0], "Mufasa", "Circle Of Life",
+                           {"GET", "/dir/index.html", "", 1, "0a4f113b"}),
             "6629fae49393a05397450978507c4ef1");
   // Values computed with Python's hashlib from the formulas of RFC 7616 3.4.
   DigestChallenge c = RfcChallenge(1);
@@ -63,13 +67,15 @@ TEST(HttpDigest, Rfc2617ExampleAndTheOtherForms) {
             "6914b51e16f9459d9abc967ad41c4599");
   c = RfcChallenge(0);
   c.qop_auth = false;  // only auth-int offered: the body's hash is in A2
-  EXPECT_EQ(DigestResponse(c, "Mufasa", "Circle of Life", {"POST", "/onvif/ptz_service", "<s:Envelope/>", 1, kRfcCnonce}),
+  EXPECT_EQ(DigestResponse(c, "Mufasa", "Circle of Life",
+                           {"POST", "/onvif/ptz_service", "<s:Envelope/>", 1, kRfcCnonce}),
             "3708d22ce9ad87d8d866e8d1f0a180115d0ac2c685dfc2c88c0cb2f279a469a5");
   c = RfcChallenge(1);
   c.qop_auth = c.qop_auth_int = false;  // RFC 2069: no qop, no nc/cnonce
   EXPECT_EQ(DigestResponse(c, "Mufasa", "Circle of Life", {"GET", "/dir/index.html", "", 1, kRfcCnonce}),
             "7b2cc3b30e75b4777ea31027084363fd");
-  const std::string legacy = DigestAuthorization(c, "Mufasa", "Circle of Life", {"GET", "/dir/index.html", "", 1, "x"});
+  const std::string legacy =
+      DigestAuthorization(c, "Mufasa", "Circle of Life", {"GET", "/dir/index.html", "", 1, "x"});
   EXPECT_EQ(legacy.find("nc="), std::string::npos);
   EXPECT_EQ(legacy.find("qop="), std::string::npos);
   c = RfcChallenge(0);
@@ -83,7 +89,8 @@ TEST(HttpDigest, Rfc2617ExampleAndTheOtherForms) {
   EXPECT_NE(DigestAuthorization(RfcChallenge(1), "J\xc3\xa4s\xc3\xb8n", "pw", {"GET", "/", "", 1, "x"})
                 .find("username*=UTF-8''J%C3%A4s%C3%B8n"),
             std::string::npos);
-  EXPECT_NE(DigestAuthorization(RfcChallenge(1), "a\"b", "pw", {"GET", "/", "", 1, "x"}).find("username=\"a\\\"b\""),
+  EXPECT_NE(DigestAuthorization(RfcChallenge(1), "a\"b", "pw", {"GET", "/", "", 1, "x"})
+                .find("username=\"a\\\"b\""),
             std::string::npos);
 }
 
@@ -102,7 +109,8 @@ TEST(HttpDigest, ParsesSeveralChallengesAndPicksTheStrongest) {
   EXPECT_TRUE(best->stale);
   EXPECT_TRUE(best->qop_auth);
   // Escapes in a quoted-string; a challenge without a nonce cannot be answered.
-  const auto escaped = ParseWwwAuthenticate({"Digest realm=\"a \\\"b\\\" c\", nonce=\"x,y\"", "Digest realm=\"r\""});
+  const auto escaped =
+      ParseWwwAuthenticate({"Digest realm=\"a \\\"b\\\" c\", nonce=\"x,y\"", "Digest realm=\"r\""});
   ASSERT_EQ(escaped.digest.size(), 1u);
   EXPECT_EQ(escaped.digest[0].realm, "a \"b\" c");
   EXPECT_EQ(escaped.digest[0].nonce, "x,y");
@@ -133,7 +141,8 @@ TEST(HttpDigest, SessionCountsNcAndDrawsAFreshCnonceEachRequest) {
 
 TEST(HttpDigest, RequestTargetsAndOrigins) {
   EXPECT_EQ(RequestTarget("http://h:80/onvif/device_service"), "/onvif/device_service");
-  EXPECT_EQ(RequestTarget("http://h/axis-cgi/com/ptz.cgi?query=position#x"), "/axis-cgi/com/ptz.cgi?query=position");
+  EXPECT_EQ(RequestTarget("http://h/axis-cgi/com/ptz.cgi?query=position#x"),
+            "/axis-cgi/com/ptz.cgi?query=position");
   EXPECT_EQ(RequestTarget("http://h:8080"), "/");
   EXPECT_EQ(RequestTarget("http://h?a=b"), "/?a=b");
   EXPECT_EQ(UrlOrigin("HTTP://Cam.Local:8080/x?y"), "http://cam.local:8080");
@@ -147,9 +156,10 @@ TEST(HttpDigest, RequestTargetsAndOrigins) {
 // duplicated, quotes and commas inserted; fixed seed) parse without a crash or a
 // hang, and whatever challenge is chosen gives a well-formed Authorization.
 TEST(HttpDigest, MutatedChallengesNeverCrash) {
-  const std::vector<std::string> seeds = {kRfcChallenges[0], kRfcChallenges[1],
-                                          "Basic realm=\"cam\", Digest realm=\"cam\", nonce=\"n\", qop=auth, stale=true",
-                                          "Digest realm=\"a \\\"b\\\"\", nonce=x, algorithm=SHA-256-sess, userhash=true"};
+  const std::vector<std::string> seeds = {
+      kRfcChallenges[0], kRfcChallenges[1],
+      "Basic realm=\"cam\", Digest realm=\"cam\", nonce=\"n\", qop=auth, stale=true",
+      "Digest realm=\"a \\\"b\\\"\", nonce=x, algorithm=SHA-256-sess, userhash=true"};
   std::mt19937 rng(20261217);
   int chosen = 0;
   for (int k = 0; k < 3000; ++k) {
@@ -158,11 +168,21 @@ TEST(HttpDigest, MutatedChallengesNeverCrash) {
     for (int e = 0; e < edits && !m.empty(); ++e) {
       const std::size_t at = rng() % m.size();
       switch (rng() % 5) {
-        case 0: m[at] = static_cast<char>(rng() % 256); break;
-        case 1: m.erase(at, 1 + rng() % 8); break;
-        case 2: m.insert(at, m.substr(at, rng() % 40)); break;
-        case 3: m.insert(at, 1, "\",=\\ "[rng() % 5]); break;
-        default: m.resize(at); break;
+        case 0:
+          m[at] = static_cast<char>(rng() % 256);
+          break;
+        case 1:
+          m.erase(at, 1 + rng() % 8);
+          break;
+        case 2:
+          m.insert(at, m.substr(at, rng() % 40));
+          break;
+        case 3:
+          m.insert(at, 1, "\",=\\ "[rng() % 5]);
+          break;
+        default:
+          m.resize(at);
+          break;
       }
     }
     const AuthenticateHeaders parsed = ParseWwwAuthenticate({m});
