@@ -8,7 +8,7 @@ packages=(
   clang-format clang-tidy clang libclang-rt-dev
   libeigen3-dev libceres-dev libopengv-dev
   libapriltag-dev libopencv-dev
-  libcurl4-openssl-dev libcpp-httplib-dev libpugixml-dev
+  libcurl4-openssl-dev libssl-dev libcpp-httplib-dev libpugixml-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libsqlite3-dev libassimp-dev libtinygltf-dev libcairo2-dev
   libmosquitto-dev
