@@ -104,6 +104,9 @@ struct AmrSpec {
 };
 
 struct CameraSpec {
+  // Empty for the one camera of a `camera:` section; the id of a `cameras:` entry
+  // (plant/cameras.h): what observations and reports name the camera by.
+  std::string id;
   std::string uri = "sim:";  // sim: | vapix://user@host[:port] | onvif://user@host[:port][/path]
   std::string profile;       // camera profile YAML (axis and zoom calibration); empty = defaults
   // Approximate mounting, to aim the first scan (optional).
@@ -147,6 +150,9 @@ struct ImagingModel {
 struct SimulationSpec {
   unsigned seed = 1;
   Rigid3d plant_from_camera;                                   // the true camera pose
+  // A plant with a `cameras:` list: the true pose of every camera, by id
+  // (`simulation.cameras`); plant_from_camera is then the first camera's.
+  std::map<std::string, Rigid3d> plant_from_camera_by_id;
   std::map<std::string, PlanarPose> plant_from_facility;       // true pose per facility id
   std::map<std::string, Eigen::Vector3d> landmark_true_position;  // if it differs from the survey (bumped)
   MechanicsModel mechanics;
@@ -158,7 +164,8 @@ struct Plant {
   std::string hall_name;
   std::string source_path;  // the file it was loaded from, for messages
   Hall hall;
-  CameraSpec camera;
+  CameraSpec camera;            // the one camera; with a `cameras:` list the first of them
+  std::vector<CameraSpec> cameras;  // the `cameras:` list (plant/cameras.h); empty: one camera, `camera:`
   MarkerSpec markers;
   std::vector<Landmark> landmarks;
   std::vector<Facility> facilities;

@@ -13,6 +13,7 @@
 #include "plantshadow/core/decimal.h"
 #include "plantshadow/core/yaml_reader.h"
 #include "plantshadow/core/units.h"
+#include "plantshadow/plant/cameras_yaml.h"
 
 namespace plantshadow {
 namespace {
@@ -71,37 +72,6 @@ void ReadHall(const Parser& p, MapReader& root, Plant& plant) {
     c.Finish();
     plant.hall.columns.push_back(col);
   });
-  m.Finish();
-}
-
-void CheckCameraUri(MapReader& m, const std::string& uri) {
-  if (uri == "sim:" || uri.rfind("sim:", 0) == 0) return;
-  for (const std::string scheme : {"vapix://", "onvif://"}) {
-    if (uri.rfind(scheme, 0) != 0) continue;
-    std::string rest = uri.substr(scheme.size());
-    std::string authority = rest.substr(0, rest.find('/'));
-    size_t at = authority.rfind('@');
-    std::string user = at == std::string::npos ? "" : authority.substr(0, at);
-    std::string host = at == std::string::npos ? authority : authority.substr(at + 1);
-    if (user.find(':') != std::string::npos)
-      m.Fail("uri", "a password does not belong in the plant file; write " + scheme + "user@host and give the password to the camera driver separately");
-    if (host.empty() || host[0] == ':') m.Fail("uri", "expected " + scheme + "user@host[:port], got no host in " + Quoted(uri));
-    return;
-  }
-  m.Fail("uri", "expected \"sim:\", \"vapix://user@host[:port]\" or \"onvif://user@host[:port][/path]\", got " + Quoted(uri));
-}
-
-void ReadCamera(const Parser& p, MapReader& root, Plant& plant) {
-  if (!root.Has("camera")) return;
-  MapReader m(p, root.Value("camera"), root.KeyMark("camera"), "camera");
-  plant.camera.uri = m.Text("uri", std::string("sim:"), true);
-  CheckCameraUri(m, plant.camera.uri);
-  plant.camera.profile = m.Text("profile", std::string(), false);
-  if (m.Has("approximate_position")) {
-    MapReader a(p, m.Value("approximate_position"), m.KeyMark("approximate_position"), m.Sub("approximate_position"));
-    plant.camera.approximate_position = ReadXyz(a, false);
-    a.Finish();
-  }
   m.Finish();
 }
 
@@ -323,16 +293,7 @@ void ReadSimulation(const Parser& p, MapReader& root, Plant& plant) {
   if (seed < 0 || seed > 4294967295LL) m.Fail("seed", "expected an integer from 0 to 4294967295, got " + std::to_string(seed));
   sim.seed = static_cast<unsigned>(seed);
 
-  m.Require("camera", "the true camera pose {x, y, z, roll_deg, pitch_deg, yaw_deg}");
-  {
-    MapReader c(p, m.Value("camera"), m.KeyMark("camera"), m.Sub("camera"));
-    Eigen::Vector3d t = ReadXyz(c, false);
-    const double roll = c.AngleDeg("roll_deg", std::nullopt);
-    const double pitch = c.AngleDeg("pitch_deg", std::nullopt);
-    const double yaw = c.AngleDeg("yaw_deg", std::nullopt);
-    c.Finish();
-    sim.plant_from_camera = Rigid3d(RotationFromRollPitchYaw(roll, pitch, yaw), t);
-  }
+  camera_yaml::ReadTrueCameraPoses(p, m, plant, sim);
   m.Require("facilities", "the true pose {x, y, yaw_deg} of every facility, by id");
   ForEachInIdMap(m, "facilities", [&](const std::string& id, const YAML::Node& node, const YAML::Mark& mark, const std::string& path) {
     if (!plant.FindFacility(id)) p.Fail(mark, path, "no facility has the id " + Quoted(id));
@@ -369,7 +330,7 @@ Plant ParseRoot(const Parser& p, const YAML::Node& doc) {
   plant.source_path = p.source();
   plant.name = root.Text("name", std::nullopt, true);
   ReadHall(p, root, plant);
-  ReadCamera(p, root, plant);
+  camera_yaml::ReadCameraSections(p, root, plant);
   ReadMarkers(p, root, plant);
   TagRegistry tags(*TagFamilyCodeCount(plant.markers.family));
   ReadLandmarks(p, root, plant, tags);
@@ -532,15 +493,7 @@ void EmitHall(YAML::Emitter& out, const Plant& plant) {
 }
 
 void EmitCameraAndMarkers(YAML::Emitter& out, const Plant& plant) {
-  out << YAML::Key << "camera" << YAML::Value << YAML::BeginMap;
-  EmitKeyValue(out, "uri", plant.camera.uri);
-  EmitKeyValue(out, "profile", plant.camera.profile);
-  if (plant.camera.approximate_position) {
-    out << YAML::Key << "approximate_position" << YAML::Value << YAML::Flow << YAML::BeginMap;
-    EmitXyz(out, *plant.camera.approximate_position);
-    out << YAML::EndMap;
-  }
-  out << YAML::EndMap;
+  camera_yaml::EmitCameraSections(out, plant);
   out << YAML::Key << "markers" << YAML::Value << YAML::BeginMap;
   EmitKeyValue(out, "family", plant.markers.family);
   EmitKeyValue(out, "size", Num(plant.markers.size));
@@ -619,13 +572,7 @@ void EmitAmr(YAML::Emitter& out, const Plant& plant) {
 // The simulation's truth: camera pose, facility poses, moved landmarks.
 void EmitSimulationTruth(YAML::Emitter& out, const Plant& plant, const SimulationSpec& sim) {
   out << YAML::Key << "seed" << YAML::Value << sim.seed;
-  out << YAML::Key << "camera" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  EmitXyz(out, sim.plant_from_camera.translation);
-  const Eigen::Vector3d rpy = RollPitchYawFromRotation(sim.plant_from_camera.RotationMatrix());
-  EmitKeyValue(out, "roll_deg", Deg(rpy[0]));
-  EmitKeyValue(out, "pitch_deg", Deg(rpy[1]));
-  EmitKeyValue(out, "yaw_deg", Deg(rpy[2]));
-  out << YAML::EndMap;
+  camera_yaml::EmitTrueCameraPoses(out, plant, sim);
   out << YAML::Key << "facilities" << YAML::Value << YAML::BeginMap;
   for (const auto& f : plant.facilities) {
     auto it = sim.plant_from_facility.find(f.id);

@@ -1,6 +1,8 @@
 #include "plantshadow/plant/scene_check.h"
 
+#include <algorithm>
 #include <sstream>
+#include <vector>
 
 namespace plantshadow {
 namespace {
@@ -53,6 +55,21 @@ class Checker {
   const Plant& plant_;
 };
 
+// The field a camera's position comes from: "simulation.camera", "simulation.cameras.CAM2",
+// "camera.approximate_position", "cameras[1] (CAM2).approximate_position".
+std::string CameraField(const Plant& plant, const std::string& id, bool truth) {
+  if (plant.cameras.empty()) return truth ? "simulation.camera" : "camera.approximate_position";
+  if (truth) return "simulation.cameras." + id;
+  for (size_t i = 0; i < plant.cameras.size(); ++i)
+    if (plant.cameras[i].id == id) return "cameras[" + std::to_string(i) + "] (" + id + ").approximate_position";
+  return "cameras (" + id + ")";
+}
+
+std::string CameraWords(const std::vector<SceneCamera>& cameras) {
+  if (cameras.size() == 1) return "the camera at " + Point(cameras[0].position);
+  return "every one of the " + std::to_string(cameras.size()) + " cameras";
+}
+
 }  // namespace
 
 std::optional<PlanarPose> SceneFacilityPose(const Plant& plant, const Facility& facility) {
@@ -66,6 +83,25 @@ std::optional<PlanarPose> SceneFacilityPose(const Plant& plant, const Facility& 
 std::optional<Eigen::Vector3d> SceneCameraPosition(const Plant& plant) {
   if (plant.simulation) return plant.simulation->plant_from_camera.translation;
   return plant.camera.approximate_position;
+}
+
+std::vector<SceneCamera> SceneCameras(const Plant& plant) {
+  std::vector<SceneCamera> out;
+  if (plant.cameras.empty()) {
+    if (auto p = SceneCameraPosition(plant)) out.push_back({"", CameraField(plant, "", plant.simulation.has_value()), *p});
+    return out;
+  }
+  for (const CameraSpec& c : plant.cameras) {
+    if (plant.simulation) {
+      auto it = plant.simulation->plant_from_camera_by_id.find(c.id);
+      if (it != plant.simulation->plant_from_camera_by_id.end()) {
+        out.push_back({c.id, CameraField(plant, c.id, true), it->second.translation});
+        continue;
+      }
+    }
+    if (c.approximate_position) out.push_back({c.id, CameraField(plant, c.id, false), *c.approximate_position});
+  }
+  return out;
 }
 
 bool InsideBox(const Shape& box, const Eigen::Vector3d& x_in_facility, double margin) {
@@ -90,16 +126,16 @@ Status ValidateScene(const Plant& plant) {
       }
   }
 
-  const auto camera = SceneCameraPosition(plant);
-  const std::string camera_name = plant.simulation ? "simulation.camera" : "camera.approximate_position";
-  if (camera && !InsideHall(hall, *camera))
-    return check.Fail(camera_name, "the camera at " + Point(*camera) + " is " + hall_words);
-  if (camera) {
-    if (auto obstacle = check.Obstacle(*camera, nullptr))
-      return check.Fail(camera_name, "the camera at " + Point(*camera) + " is inside " + *obstacle);
+  const std::vector<SceneCamera> cameras = SceneCameras(plant);
+  for (const SceneCamera& c : cameras) {
+    if (!InsideHall(hall, c.position)) return check.Fail(c.field, "the camera at " + Point(c.position) + " is " + hall_words);
+    if (auto obstacle = check.Obstacle(c.position, nullptr))
+      return check.Fail(c.field, "the camera at " + Point(c.position) + " is inside " + *obstacle);
   }
-  if (plant.camera.approximate_position && !InsideHall(hall, *plant.camera.approximate_position))
-    return check.Fail("camera.approximate_position", Point(*plant.camera.approximate_position) + " is " + hall_words);
+  for (const CameraSpec& spec : plant.cameras.empty() ? std::vector<CameraSpec>{plant.camera} : plant.cameras) {
+    if (spec.approximate_position && !InsideHall(hall, *spec.approximate_position))
+      return check.Fail(CameraField(plant, spec.id, false), Point(*spec.approximate_position) + " is " + hall_words);
+  }
 
   for (size_t i = 0; i < plant.landmarks.size(); ++i) {
     const Landmark& l = plant.landmarks[i];
@@ -115,13 +151,14 @@ Status ValidateScene(const Plant& plant) {
         return check.Fail(name, "the " + what + " " + Point(p) + " is inside " + *obstacle + " (a tag is fixed on a surface)");
     }
     const Eigen::Vector3d p = positions.back().second;
-    if (camera) {
-      const Eigen::Vector3d normal = l.plant_from_tag_rotation.col(2);
-      if (normal.dot(*camera - p) <= 0.0)
-        return check.Fail(name, "the tag faces away from the camera at " + Point(*camera) +
-                                    " (its face normal is (" + std::to_string(normal.x()) + ", " +
-                                    std::to_string(normal.y()) + ", " + std::to_string(normal.z()) + "))");
-    }
+    const Eigen::Vector3d normal = l.plant_from_tag_rotation.col(2);
+    const bool faces_one = cameras.empty() || std::any_of(cameras.begin(), cameras.end(), [&](const SceneCamera& c) {
+                             return normal.dot(c.position - p) > 0.0;
+                           });
+    if (!faces_one)
+      return check.Fail(name, "the tag faces away from " + CameraWords(cameras) + " (its face normal is (" +
+                                  std::to_string(normal.x()) + ", " + std::to_string(normal.y()) + ", " +
+                                  std::to_string(normal.z()) + "))");
   }
 
   for (size_t i = 0; i < plant.facilities.size(); ++i) {
@@ -139,8 +176,11 @@ Status ValidateScene(const Plant& plant) {
     if (!InsideHall(hall, marker)) return check.Fail(name, "the measure mark " + Point(marker) + " is " + hall_words);
     if (auto obstacle = check.Obstacle(marker, &f))
       return check.Fail(name, "the measure mark " + Point(marker) + " is inside " + *obstacle);
-    if (camera && marker.z() >= camera->z())
-      return check.Fail(name, "the face-up measure mark " + Point(marker) + " is not below the camera at " + Point(*camera));
+    const bool below_one = cameras.empty() || std::any_of(cameras.begin(), cameras.end(), [&](const SceneCamera& c) {
+                             return marker.z() < c.position.z();
+                           });
+    if (!below_one)
+      return check.Fail(name, "the face-up measure mark " + Point(marker) + " is not below " + CameraWords(cameras));
   }
   return Status::Ok();
 }

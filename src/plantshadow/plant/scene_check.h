@@ -12,12 +12,16 @@
 //     the surface), nor inside another facility's box or a column;
 //   - a landmark (its true position if bumped, else the surveyed one) is not
 //     inside a column or a facility's box;
-//   - every tag faces the camera: a landmark's +z has a positive component
+//   - every tag faces a camera: a landmark's +z has a positive component
 //     toward the camera (wall tags face into the hall), a measure mark (face-up)
-//     lies below the camera.
+//     lies below the camera; with a `cameras:` list every camera is checked
+//     for position, and a tag must face at least one of them.
 // Preconditions: none (any parsed Plant); a plant without simulation and
 // without camera.approximate_position skips the camera-related checks.
 #pragma once
+
+#include <string>
+#include <vector>
 
 #include "plantshadow/core/error.h"
 #include "plantshadow/plant/plant.h"
@@ -32,6 +36,15 @@ std::optional<PlanarPose> SceneFacilityPose(const Plant& plant, const Facility& 
 
 // The camera position used for scene checks (true, else approximate).
 std::optional<Eigen::Vector3d> SceneCameraPosition(const Plant& plant);
+
+// Every camera's position used for scene checks (true, else approximate; cameras
+// with neither are left out), with the field it comes from for messages.
+struct SceneCamera {
+  std::string id;     // "" for the one camera of a `camera:` section
+  std::string field;  // e.g. "simulation.cameras.CAM2"
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+std::vector<SceneCamera> SceneCameras(const Plant& plant);
 
 // True if `x_in_facility` is inside the box deeper than `margin` metres on every face.
 bool InsideBox(const Shape& box, const Eigen::Vector3d& x_in_facility, double margin);
