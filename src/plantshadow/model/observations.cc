@@ -5,6 +5,7 @@
 #include "plantshadow/core/json_reader.h"
 #include "plantshadow/core/units.h"
 #include "plantshadow/model/record.h"
+#include "plantshadow/plant/cameras.h"
 
 namespace plantshadow {
 namespace {
@@ -38,6 +39,7 @@ std::string ObservationsToJson(const Observations& obs) {
   json j = RecordHeader(kObservationsRecord);
   j["plant"] = obs.plant_name;
   j["camera"] = obs.camera;
+  if (!obs.camera_id.empty()) j["camera_id"] = obs.camera_id;
   j["strategy"] = obs.strategy;
   j["clock"] = obs.clock;
   j["seed"] = obs.seed;
@@ -52,6 +54,8 @@ std::string ObservationsToJson(const Observations& obs) {
   j["timing"] = {{"rough_scan_s", obs.rough_scan_seconds}, {"fine_scan_s", obs.fine_scan_seconds}};
   json tags = json::array();
   for (const auto& t : obs.tags) {
+    PS_CHECK(t.camera_id.empty() || t.camera_id == obs.camera_id,
+             "a sighting of camera " + t.camera_id + " in the unit of camera " + obs.camera_id);
     json corners = json::array();
     for (const auto& c : t.corners) corners.push_back(PixelToJson(c));
     tags.push_back({{"tag_id", t.tag_id},
@@ -165,12 +169,17 @@ Result<Observations> ObservationsFromJson(const std::string& text, const std::st
   if (!parsed.ok()) return parsed.error();
   const json& j = *parsed;
   JsonReader r(source);
-  r.OnlyKeys(j, "$", {"format", "version", "plant", "camera", "strategy", "clock", "seed", "axis_correction",
-                      "angular_sigma_deg", "pixel_sigma", "timing", "tags", "unknown_tags", "missing_tags",
+  r.OnlyKeys(j, "$", {"format", "version", "plant", "camera", "camera_id", "strategy", "clock", "seed",
+                      "axis_correction", "angular_sigma_deg", "pixel_sigma", "timing", "tags", "unknown_tags", "missing_tags",
                       "hidden_tags"});
   Observations obs;
   obs.plant_name = r.String(j, "$", "plant");
   obs.camera = r.String(j, "$", "camera");
+  if (j.contains("camera_id")) {  // optional (multi-camera plants, v1.2)
+    obs.camera_id = r.String(j, "$", "camera_id");
+    if (!r.error() && !IsValidCameraId(obs.camera_id))
+      r.Fail("$.camera_id", "expected a camera id of 1 to 64 letters, digits, '_', '-' or '.'");
+  }
   obs.strategy = r.String(j, "$", "strategy");
   obs.clock = r.String(j, "$", "clock");
   obs.seed = ReadSeed(r, j);
@@ -196,6 +205,7 @@ Result<Observations> ObservationsFromJson(const std::string& text, const std::st
       obs.tags.push_back(ReadTag(r, (*tags)[i], "$.tags[" + std::to_string(i) + "]"));
     }
   }
+  for (TagObservation& t : obs.tags) t.camera_id = obs.camera_id;
   obs.unknown_tags = r.IntList(j, "$", "unknown_tags");
   obs.missing_tags = r.IntList(j, "$", "missing_tags");
   if (j.contains("hidden_tags"))

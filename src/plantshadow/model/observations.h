@@ -27,6 +27,9 @@ enum class ScanPhase { kRough, kFine };
 const char* ToString(ScanPhase phase);  // "rough" | "fine", as observations.json writes it
 
 struct TagObservation {
+  // The camera that made the sighting (Observations::camera_id of its unit; "" for
+  // the one camera of a `camera:` plant). Set on reading; a unit holds one camera.
+  std::string camera_id;
   int tag_id = -1;
   std::string family;
   ScanPhase phase = ScanPhase::kFine;
@@ -39,8 +42,14 @@ struct TagObservation {
   double camera_time = 0.0;   // seconds on the camera's clock
 };
 
+// One camera's capture: the unit of work of a multi-camera plant (plant file +
+// camera id -> observations.json) that a joint solve (survey/joint_solver.h)
+// consumes with the other cameras' units.
 struct Observations {
   std::string plant_name;
+  // The plant file's camera id (plant/cameras.h); "" for a one-camera plant.
+  // observations.json writes it as "camera_id" only when it is not empty.
+  std::string camera_id;
   std::string camera;           // Describe(), no secrets
   std::string strategy;         // fast | paper
   std::string clock;            // virtual | wall

@@ -156,5 +156,25 @@ TEST(Observations, LargeSeedsRoundTrip) {
   EXPECT_EQ(back->seed, 4000000000u);
 }
 
+TEST(Observations, CameraIdMakesAUnitAndEverySightingCarriesIt) {
+  Observations o = Sample();
+  EXPECT_EQ(ObservationsToJson(o).find("camera_id"), std::string::npos);  // one-camera files unchanged
+  o.camera_id = "CAM-3";
+  const std::string text = ObservationsToJson(o);
+  auto back = ObservationsFromJson(text, "unit.json");
+  ASSERT_TRUE(back.ok()) << back.error().ToString();
+  EXPECT_EQ(back->camera_id, "CAM-3");
+  ASSERT_FALSE(back->tags.empty());
+  for (const TagObservation& t : back->tags) EXPECT_EQ(t.camera_id, "CAM-3");
+  auto old = ObservationsFromJson(ObservationsToJson(Sample()), "old.json");
+  ASSERT_TRUE(old.ok());
+  EXPECT_EQ(old->camera_id, "");
+  std::string bad = text;
+  bad.replace(bad.find("\"CAM-3\""), 7, "\"a/b\"");
+  auto refused = ObservationsFromJson(bad, "unit.json");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("$.camera_id"), std::string::npos) << refused.error().message;
+}
+
 }  // namespace
 }  // namespace plantshadow

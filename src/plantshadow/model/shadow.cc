@@ -80,12 +80,26 @@ std::string ShadowToJson(const Shadow& s) {
               {"xy_mm", f.SigmaXy() * 1e3},
               {"yaw_deg", RadToDeg(f.SigmaYaw())}}},
             {"covariance_x_y_yaw", MatrixToJson(f.covariance)}};
+    if (!f.cameras.empty()) jf["cameras"] = f.cameras;
     facilities.push_back(jf);
   }
   j["facilities"] = facilities;
   json landmarks = json::array();
   for (const auto& l : s.landmarks) landmarks.push_back(LandmarkResultToJson(l));
   j["landmarks"] = landmarks;
+  if (!s.cameras.empty()) {
+    json cameras = json::array();
+    for (const auto& c : s.cameras) {
+      const Eigen::Quaterniond cq = c.plant_from_camera.rotation;
+      cameras.push_back({{"id", c.id},
+                         {"camera", c.camera},
+                         {"translation", {c.plant_from_camera.translation.x(), c.plant_from_camera.translation.y(),
+                                          c.plant_from_camera.translation.z()}},
+                         {"quaternion_wxyz", {cq.w(), cq.x(), cq.y(), cq.z()}},
+                         {"covariance", MatrixToJson(c.covariance)}});
+    }
+    j["cameras"] = cameras;
+  }
   return j.dump(2) + "\n";
 }
 
@@ -123,6 +137,14 @@ Result<Shadow> ShadowFromJson(const std::string& text, const std::string& source
       f.plant_from_facility = ReadPose(r, jf, path, "pose");
       f.plant_from_marker = ReadPose(r, jf, path, "marker_pose");
       f.covariance = r.Matrix<3, 3>(jf, path, "covariance_x_y_yaw");
+      if (jf.contains("cameras")) {  // joint solves only
+        if (const json* cs = r.Array(jf, path, "cameras")) {
+          for (size_t k = 0; k < cs->size() && !r.error(); ++k) {
+            if (!(*cs)[k].is_string()) r.Fail(path + ".cameras[" + std::to_string(k) + "]", "expected a camera id");
+            else f.cameras.push_back((*cs)[k].get<std::string>());
+          }
+        }
+      }
       s.facilities.push_back(f);
     }
   }
@@ -139,6 +161,24 @@ Result<Shadow> ShadowFromJson(const std::string& text, const std::string& source
       l.normalized_residual = r.Number(jl, path, "normalized_residual");
       l.message = r.String(jl, path, "message");
       s.landmarks.push_back(l);
+    }
+  }
+  if (j.contains("cameras")) {  // joint solves only
+    if (const json* cs = r.Array(j, "$", "cameras")) {
+      for (size_t i = 0; i < cs->size(); ++i) {
+        const json& jc = (*cs)[i];
+        const std::string path = "$.cameras[" + std::to_string(i) + "]";
+        ShadowCamera c;
+        c.id = r.String(jc, path, "id");
+        c.camera = r.String(jc, path, "camera");
+        const auto t = r.Vector<3>(jc, path, "translation");
+        const auto q = r.Vector<4>(jc, path, "quaternion_wxyz");
+        if (!r.error() && std::abs(q.norm() - 1.0) > 1e-6) r.Fail(path + ".quaternion_wxyz", "expected a unit quaternion");
+        if (r.error()) break;
+        c.plant_from_camera = Rigid3d(Eigen::Quaterniond(q(0), q(1), q(2), q(3)), t);
+        c.covariance = r.Matrix<6, 6>(jc, path, "covariance");
+        s.cameras.push_back(c);
+      }
     }
   }
   if (r.error()) return *r.error();

@@ -31,6 +31,9 @@ struct FacilityResult {
   // Covariance of (x, y, yaw) of plant_from_facility [m², m·rad, rad²].
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   int observations = 0;
+  // A joint solve of several cameras (survey/joint_solver.h): the ids of the
+  // cameras that measured its mark; empty for a one-camera shadow.
+  std::vector<std::string> cameras;
 
   double SigmaX() const;
   double SigmaY() const;
@@ -49,6 +52,15 @@ struct LandmarkResult {
   std::string message;         // why it was rejected, for people
 };
 
+// One camera of a joint solve: its id, description, pose and 6x6 covariance
+// ([delta_theta left, delta_c], geometry/facility_uncertainty.h).
+struct ShadowCamera {
+  std::string id;
+  std::string camera;
+  Rigid3d plant_from_camera;
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+};
+
 struct Shadow {
   std::string plant_name;
   std::string hall_name;
@@ -61,6 +73,9 @@ struct Shadow {
   Eigen::Matrix<double, 6, 6> camera_covariance = Eigen::Matrix<double, 6, 6>::Zero();
   std::vector<FacilityResult> facilities;
   std::vector<LandmarkResult> landmarks;
+  // A joint solve: every camera (plant_from_camera above is then the first one's);
+  // empty for a one-camera shadow. layout.json writes "cameras" only when not empty.
+  std::vector<ShadowCamera> cameras;
 
   const FacilityResult* FindFacility(const std::string& id) const;
 };
