@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "plantshadow/core/atomic_file.h"
@@ -41,11 +42,11 @@ bool InsideFootprint(const Plant& p, const Facility& f, const Eigen::Vector2d& x
 }
 
 TEST(Scenarios, NamesAreTheThreeBuiltIns) {
-  EXPECT_THAT(ScenarioNames(), ElementsAre("large-hall", "learning-factory", "paper-line"));
+  EXPECT_THAT(ScenarioNames(), ElementsAre("large-hall", "learning-factory", "paper-line", "plant-site"));
   auto missing = ScenarioYaml("moon-base");
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.error().code, ErrorCode::kNotFound);
-  EXPECT_THAT(missing.error().message, HasSubstr("no built-in scenario \"moon-base\" (known: large-hall, learning-factory, paper-line)"));
+  EXPECT_THAT(missing.error().message, HasSubstr("no built-in scenario \"moon-base\" (known: large-hall, learning-factory, paper-line, plant-site)"));
   EXPECT_FALSE(LoadScenario("moon-base").ok());
 }
 
@@ -163,6 +164,45 @@ TEST(Scenarios, LargeHallHasEnoughMarks) {
   EXPECT_GE(plant->landmarks.size(), 8u);
   EXPECT_GE(plant->hall.length, 60.0);
   EXPECT_NEAR(plant->simulation->plant_from_camera.translation.z(), 9.0, 0.5);
+}
+
+// Issue 15: a site of several halls' size, several cameras, overlap and single-camera landmarks.
+TEST(Scenarios, PlantSiteHasSixCamerasAndLandmarksOneOrSeveralReach) {
+  auto plant = LoadScenario("plant-site");
+  ASSERT_TRUE(plant.ok()) << plant.error().ToString();
+  EXPECT_GE(plant->hall.length, 100.0);
+  EXPECT_GE(plant->hall.width, 60.0);
+  EXPECT_GE(plant->facilities.size(), 600u);
+  EXPECT_GE(plant->landmarks.size(), 12u);
+  EXPECT_LE(plant->landmarks.size(), 20u);
+  ASSERT_EQ(plant->cameras.size(), 6u);
+  int stations = 0;
+  for (const auto& f : plant->facilities) stations += static_cast<int>(f.stations.size());
+  EXPECT_GE(stations, 10);
+  // Within the benchmark's landmark reach (28 m horizontally): CAM5 reaches two,
+  // every other camera at least three, and some landmarks two cameras.
+  std::map<std::string, int> reached;
+  int shared = 0;
+  for (const auto& l : plant->landmarks) {
+    int by = 0;
+    for (const auto& [id, pose] : plant->simulation->plant_from_camera_by_id) {
+      EXPECT_GE(pose.translation.z(), 8.0);
+      EXPECT_LE(pose.translation.z(), 10.0);
+      if ((pose.translation.head<2>() - l.position.head<2>()).norm() <= 28.0) {
+        ++reached[id];
+        ++by;
+      }
+    }
+    EXPECT_GE(by, 1) << l.id;
+    shared += by >= 2 ? 1 : 0;
+  }
+  EXPECT_EQ(reached["CAM5"], 2);
+  for (const auto& [id, n] : reached) {
+    if (id != "CAM5") {
+      EXPECT_GE(n, 3) << id;
+    }
+  }
+  EXPECT_GE(shared, 2);
 }
 
 }  // namespace
