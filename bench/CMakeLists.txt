@@ -20,6 +20,7 @@ plantshadow_benchmark(drivers_benchmark plantshadow_camera_emulator plantshadow_
                       plantshadow_camera_sim)
 plantshadow_benchmark(export_benchmark plantshadow_export plantshadow_model)
 plantshadow_benchmark(flow_benchmark plantshadow_flow)
+plantshadow_benchmark(joint_benchmark plantshadow_survey plantshadow_plant)
 plantshadow_benchmark(history_benchmark plantshadow_watch plantshadow_capture plantshadow_history)
 plantshadow_benchmark(serve_benchmark plantshadow_server plantshadow_history PkgConfig::HTTPLIB)
 
