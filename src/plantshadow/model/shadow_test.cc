@@ -75,5 +75,33 @@ TEST(Shadow, BadJsonNamesFileAndField) {
   EXPECT_EQ(wrong.error().message, "layout.json: $.facilities[0].pose.yaw_deg: expected a finite number");
 }
 
+TEST(Shadow, JointSolveCamerasAndWhoMeasuredEachFacilityRoundTrip) {
+  Shadow s = SampleShadow();
+  EXPECT_EQ(ShadowToJson(s).find("\"cameras\""), std::string::npos);  // one-camera layouts unchanged
+  ASSERT_FALSE(s.facilities.empty());
+  s.facilities[0].cameras = {"CAM1", "CAM2"};
+  ShadowCamera c;
+  c.id = "CAM2";
+  c.camera = "sim: seed 3";
+  c.plant_from_camera = Rigid3d(Eigen::Quaterniond(0.5, 0.5, -0.5, 0.5), Eigen::Vector3d(60.0, 15.0, 9.4));
+  c.covariance = Eigen::Matrix<double, 6, 6>::Identity() * 1e-6;
+  c.covariance(0, 5) = c.covariance(5, 0) = 2e-7;
+  s.cameras = {c};
+  auto back = ShadowFromJson(ShadowToJson(s), "layout.json");
+  ASSERT_TRUE(back.ok()) << back.error().ToString();
+  EXPECT_EQ(back->facilities[0].cameras, (std::vector<std::string>{"CAM1", "CAM2"}));
+  ASSERT_EQ(back->cameras.size(), 1u);
+  EXPECT_EQ(back->cameras[0].id, "CAM2");
+  EXPECT_EQ(back->cameras[0].camera, "sim: seed 3");
+  EXPECT_LT((back->cameras[0].plant_from_camera.translation - c.plant_from_camera.translation).norm(), 1e-12);
+  EXPECT_LT(back->cameras[0].plant_from_camera.rotation.angularDistance(c.plant_from_camera.rotation), 1e-12);
+  EXPECT_LT((back->cameras[0].covariance - c.covariance).norm(), 1e-18);
+  std::string bad = ShadowToJson(s);
+  bad.replace(bad.find("\"CAM1\""), 6, "17");
+  auto refused = ShadowFromJson(bad, "layout.json");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("$.facilities[0].cameras[0]"), std::string::npos) << refused.error().message;
+}
+
 }  // namespace
 }  // namespace plantshadow
