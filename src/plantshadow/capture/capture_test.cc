@@ -5,7 +5,9 @@
 #include <filesystem>
 
 #include "plantshadow/core/atomic_file.h"
+#include "plantshadow/capture/session.h"
 #include "plantshadow/core/units.h"
+#include "plantshadow/plant/cameras.h"
 #include "plantshadow/plant/plant_file.h"
 #include "plantshadow/plant/scenarios.h"
 #include "plantshadow/survey/report.h"
@@ -71,6 +73,22 @@ TEST(Capture, AMarkHiddenAtThePlannedLayoutIsReportedNotSearchedFor) {
   ASSERT_TRUE(acc.has_value());
   EXPECT_EQ(acc->facilities.size(), plant->facilities.size() - 1);
   EXPECT_LT(acc->max_xy_error, 0.010);
+}
+
+// A plant with a cameras: list is never captured as if it had one camera; the
+// one-camera plant of each of its cameras opens.
+TEST(CaptureSessionCameras, RefusesAListAndOpensOneCameraOfIt) {
+  const Plant site = LoadScenario("plant-site").value();
+  SessionOptions options;
+  options.out_dir = std::filesystem::temp_directory_path() / "plantshadow_multicam_refused";
+  auto refused = CaptureSession::Open(site, options);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("cameras: list (CAM1, CAM2, CAM3, CAM4, CAM5, CAM6)"), std::string::npos)
+      << refused.error().message;
+  EXPECT_FALSE(std::filesystem::exists(options.out_dir));
+  auto one = CaptureSession::Open(PlantForCamera(site, "CAM5").value(), options);
+  ASSERT_TRUE(one.ok()) << one.error().ToString();
+  EXPECT_EQ(one->plant().camera.id, "CAM5");
 }
 
 }  // namespace

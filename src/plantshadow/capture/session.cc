@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "plantshadow/capture/history_record.h"
+#include "plantshadow/plant/cameras.h"
 #include "plantshadow/plant/plant_file.h"
 #include "plantshadow/plant/scene_check.h"
 
@@ -50,6 +51,15 @@ Result<CaptureSession> CaptureSession::Open(const Plant& plant, SessionOptions o
   PS_RETURN_IF_ERROR(options.camera.open.Check());
   if (options.out_dir.empty() && options.history_db.empty())
     return MakeError(ErrorCode::kInvalidArgument, "capture: neither an output folder nor a history to write to");
+  if (HasCameraList(plant)) {
+    // Capturing only the first camera would pass for the whole plant.
+    std::string ids;
+    for (const std::string& id : CameraIds(plant)) ids += (ids.empty() ? "" : ", ") + id;
+    return MakeError(ErrorCode::kInvalidArgument,
+                     plant.source_path + ": the plant has a cameras: list (" + ids +
+                         "); a capture session takes one camera: open it on PlantForCamera(plant, id) "
+                         "(the capture of several cameras is not built yet, docs/multi-camera.md)");
+  }
   if (!options.camera.open.seed) options.camera.open.seed = options.capture.seed;
   PartialCapture partial = NewPartialCapture(plant, options);
   return CaptureSession(plant, std::move(options), std::move(partial), false);
