@@ -76,6 +76,56 @@ void AddCommon(CLI::App* app, CalibrateArgs& a) {
       ->capture_default_str();
 }
 
+// Axis calibration (backlash, repeatability, Eq. 23, offsets), printed; the profile it gives.
+Result<CameraProfile> CalibrateAndPrintAxes(PtzCamera& camera, const AprilTagDetector& detector,
+                                            const ReferenceLayout& layout, const CameraProfile& initial,
+                                            const CalibrateArgs& a) {
+  AxisCalibrationOptions options;
+  if (a.repeats > 0) {
+    options.backlash_repeats = a.repeats;
+    options.repeatability_repeats = std::max(2, a.repeats);
+  }
+  auto result = CalibrateAxes(camera, detector, layout, initial, options);
+  if (!result.ok()) return result.error();
+  const AxisCalibrationResult& r = *result;
+  std::cout << "axis calibration of " << camera.Describe() << " against " << layout.tags.size()
+            << " reference tags (camera pose: " << layout.pose_source << ")\n"
+            << std::setprecision(4) << "  reference tag " << r.reference_tag_id << " (" << r.reference_owner << ")\n"
+            << "  backlash: pan " << RadToDeg(r.pan_backlash) << " deg, tilt " << RadToDeg(r.tilt_backlash) << " deg\n";
+  for (const RepeatabilityAtSpeed& rep : r.repeatability)
+    std::cout << "  repeatability at " << std::setprecision(0) << 100 * rep.speed << " % speed (" << rep.samples
+              << " approaches): range pan " << std::setprecision(4) << RadToDeg(rep.pan_range) << " / tilt "
+              << RadToDeg(rep.tilt_range) << " deg; uniform-model range pan " << RadToDeg(rep.pan_uniform_range)
+              << " / tilt " << RadToDeg(rep.tilt_uniform_range) << " deg\n";
+  std::cout << "  Eq. 23 from " << r.pairs.size() << " tags: theta_real = theta_set + " << std::setprecision(5)
+            << r.axes.tilt_slope << " theta_set + " << std::setprecision(4) << RadToDeg(r.axes.tilt_bias)
+            << " deg (rms " << RadToDeg(r.tilt_fit.residual_rms) << " deg)\n"
+            << "  pan offset " << RadToDeg(r.axes.pan_offset) << " deg, tilt-axis offset "
+            << RadToDeg(r.axes.tilt_axis_offset) << " deg" << (r.tilt_axis_offset_fitted ? "" : " (kept)")
+            << " (pan rms " << RadToDeg(r.pan_residual_rms) << " deg)\n"
+            << "  camera time " << std::setprecision(1) << r.camera_seconds << " s\n";
+  for (const std::string& note : r.notes) std::cout << "  note: " << note << "\n";
+  return r.ApplyTo(initial);
+}
+
+// Zoom calibration (focal length per zoom step), printed; the profile it gives.
+Result<CameraProfile> CalibrateAndPrintZoom(PtzCamera& camera, const AprilTagDetector& detector,
+                                            const ReferenceLayout& layout, const CameraProfile& initial,
+                                            const CalibrateArgs& a) {
+  ZoomCalibrationOptions options;
+  if (a.repeats > 0) options.frames_per_step = a.repeats;
+  auto result = CalibrateZoom(camera, detector, layout, initial, options);
+  if (!result.ok()) return result.error();
+  std::cout << "zoom calibration of " << camera.Describe() << " on reference tag " << result->reference_tag_id
+            << "\n  zoom      focal length px   tags   rms (deg)\n";
+  for (const ZoomStepFit& s : result->steps)
+    std::cout << "  " << std::setw(6) << std::setprecision(0) << s.zoom << "  " << std::setw(14)
+              << std::setprecision(1) << s.focal_px << "  " << std::setw(6) << s.tags << "   " << std::setprecision(5)
+              << RadToDeg(s.residual_rms) << "\n";
+  std::cout << "  camera time " << std::setprecision(1) << result->camera_seconds << " s\n";
+  return result->ApplyTo(initial);
+}
+
 int Run(bool axes, const CalibrateArgs& a) {
   if (a.scenario.empty() == a.plant_file.empty()) return Fail("calibrate: give exactly one of --plant or --scenario");
   auto plant = a.scenario.empty() ? LoadPlantFile(a.plant_file) : LoadScenario(a.scenario);
@@ -114,49 +164,10 @@ int Run(bool axes, const CalibrateArgs& a) {
               << " moves: median " << std::setprecision(3) << latency->median_s << " s, max " << latency->max_s
               << " s (capture then waits " << MotionStartTimeout(initial, 2.0) << " s for a move to begin)\n";
   }
-  CameraProfile profile = initial;
-  if (axes) {
-    AxisCalibrationOptions options;
-    if (a.repeats > 0) {
-      options.backlash_repeats = a.repeats;
-      options.repeatability_repeats = std::max(2, a.repeats);
-    }
-    auto result = CalibrateAxes(**camera, *detector, *layout, initial, options);
-    if (!result.ok()) return Fail(result.error().message);
-    const AxisCalibrationResult& r = *result;
-    std::cout << "axis calibration of " << (*camera)->Describe() << " against " << layout->tags.size()
-              << " reference tags (camera pose: " << layout->pose_source << ")\n"
-              << std::setprecision(4) << "  reference tag " << r.reference_tag_id << " (" << r.reference_owner << ")\n"
-              << "  backlash: pan " << RadToDeg(r.pan_backlash) << " deg, tilt " << RadToDeg(r.tilt_backlash) << " deg\n";
-    for (const RepeatabilityAtSpeed& rep : r.repeatability)
-      std::cout << "  repeatability at " << std::setprecision(0) << 100 * rep.speed << " % speed (" << rep.samples
-                << " approaches): range pan " << std::setprecision(4) << RadToDeg(rep.pan_range) << " / tilt "
-                << RadToDeg(rep.tilt_range) << " deg; uniform-model range pan " << RadToDeg(rep.pan_uniform_range)
-                << " / tilt " << RadToDeg(rep.tilt_uniform_range) << " deg\n";
-    std::cout << "  Eq. 23 from " << r.pairs.size() << " tags: theta_real = theta_set + " << std::setprecision(5)
-              << r.axes.tilt_slope << " theta_set + " << std::setprecision(4) << RadToDeg(r.axes.tilt_bias)
-              << " deg (rms " << RadToDeg(r.tilt_fit.residual_rms) << " deg)\n"
-              << "  pan offset " << RadToDeg(r.axes.pan_offset) << " deg, tilt-axis offset "
-              << RadToDeg(r.axes.tilt_axis_offset) << " deg" << (r.tilt_axis_offset_fitted ? "" : " (kept)")
-              << " (pan rms " << RadToDeg(r.pan_residual_rms) << " deg)\n"
-              << "  camera time " << std::setprecision(1) << r.camera_seconds << " s\n";
-    for (const std::string& note : r.notes) std::cout << "  note: " << note << "\n";
-    profile = r.ApplyTo(initial);
-  } else {
-    ZoomCalibrationOptions options;
-    if (a.repeats > 0) options.frames_per_step = a.repeats;
-    auto result = CalibrateZoom(**camera, *detector, *layout, initial, options);
-    if (!result.ok()) return Fail(result.error().message);
-    std::cout << "zoom calibration of " << (*camera)->Describe() << " on reference tag " << result->reference_tag_id
-              << "\n  zoom      focal length px   tags   rms (deg)\n";
-    for (const ZoomStepFit& s : result->steps)
-      std::cout << "  " << std::setw(6) << std::setprecision(0) << s.zoom << "  " << std::setw(14)
-                << std::setprecision(1) << s.focal_px << "  " << std::setw(6) << s.tags << "   " << std::setprecision(5)
-                << RadToDeg(s.residual_rms) << "\n";
-    std::cout << "  camera time " << std::setprecision(1) << result->camera_seconds << " s\n";
-    profile = result->ApplyTo(initial);
-  }
-  const Status saved = SaveCameraProfile(a.out, profile);
+  auto profile = axes ? CalibrateAndPrintAxes(**camera, *detector, *layout, initial, a)
+                      : CalibrateAndPrintZoom(**camera, *detector, *layout, initial, a);
+  if (!profile.ok()) return Fail(profile.error().message);
+  const Status saved = SaveCameraProfile(a.out, *profile);
   if (!saved.ok()) return Fail(saved.error().message);
   std::cout << "written to " << a.out << "\n";
   return 0;

@@ -337,10 +337,15 @@ Status FlowRenderOptions::Check() const {
   return Status::Ok();
 }
 
-Result<std::string> RenderHeatmapPng(const FlowLayout& layout, const RtlsTrace& trace, const FlowRenderOptions& o) {
-  PS_RETURN_IF_ERROR(o.Check());
-  const Canvas c = MakeCanvas(layout, o);
-  // Dwell density grid.
+// Seconds of dwell per cell of `c` (each sample weighs the time to the next one,
+// at most max_sample_weight_s), blurred by a Gaussian of blur_sigma metres.
+struct DwellGrid {
+  int nx = 1, ny = 1;
+  std::vector<double> seconds;  // row gy from the hall's min y, gy * nx + gx
+};
+
+DwellGrid MakeDwellGrid(const Canvas& c, const RtlsTrace& trace, const FlowRenderOptions& o) {
+  DwellGrid out;
   const int nx = std::max(1, static_cast<int>(std::ceil((c.max_x - c.min_x) / o.cell_size)));
   const int ny = std::max(1, static_cast<int>(std::ceil((c.max_y - c.min_y) / o.cell_size)));
   std::vector<double> grid(static_cast<size_t>(nx) * ny, 0.0);
@@ -366,7 +371,17 @@ Result<std::string> RenderHeatmapPng(const FlowLayout& layout, const RtlsTrace& 
     BlurAxis(&grid, nx, ny, kernel, true);
     BlurAxis(&grid, nx, ny, kernel, false);
   }
-  const double d_max = *std::max_element(grid.begin(), grid.end());
+  out.nx = nx;
+  out.ny = ny;
+  out.seconds = std::move(grid);
+  return out;
+}
+
+// The grid as a transparent-to-hot ARGB image (log scale; cells under 5 % of
+// the peak left transparent), row 0 the hall's max y.
+Result<SurfacePtr> HeatSurface(const DwellGrid& dwell, double d_max) {
+  const int nx = dwell.nx, ny = dwell.ny;
+  const std::vector<double>& grid = dwell.seconds;
   SurfacePtr heat(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, nx, ny));
   if (cairo_surface_status(heat.get()) != CAIRO_STATUS_SUCCESS) {
     return MakeError(ErrorCode::kInternal, "heatmap: cannot create a " + std::to_string(nx) + "x" + std::to_string(ny) +
@@ -393,6 +408,17 @@ Result<std::string> RenderHeatmapPng(const FlowLayout& layout, const RtlsTrace& 
     }
   }
   cairo_surface_mark_dirty(heat.get());
+  return heat;
+}
+
+Result<std::string> RenderHeatmapPng(const FlowLayout& layout, const RtlsTrace& trace, const FlowRenderOptions& o) {
+  PS_RETURN_IF_ERROR(o.Check());
+  const Canvas c = MakeCanvas(layout, o);
+  const DwellGrid grid = MakeDwellGrid(c, trace, o);
+  const double d_max = *std::max_element(grid.seconds.begin(), grid.seconds.end());
+  auto heat_or = HeatSurface(grid, d_max);
+  if (!heat_or.ok()) return heat_or.error();
+  SurfacePtr heat = std::move(*heat_or);
 
   constexpr int kBarWidth = 150;  // the colour bar right of the plan
   SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, c.width + kBarWidth, c.height));

@@ -155,94 +155,120 @@ Result<FlowTruth> ParseFlowTruthCsv(std::string_view text, const std::string& so
 
 FlowTruth TruthOf(const SimulatedTrace& sim) { return {sim.visits, sim.transports}; }
 
+namespace {
+
+// The truth of one tag, in the order the comparison walks it.
+struct TruthOfTag {
+  std::vector<const TrueVisit*> visits;          // by start time
+  std::vector<const TrueTransport*> transports;
+};
+
+std::map<std::string, TruthOfTag> TruthByTag(const FlowTruth& truth) {
+  std::map<std::string, TruthOfTag> by_tag;
+  for (const TrueVisit& v : truth.visits) by_tag[v.tag].visits.push_back(&v);
+  for (auto& [tag, t] : by_tag) {
+    std::sort(t.visits.begin(), t.visits.end(), [](const TrueVisit* a, const TrueVisit* b) { return a->start < b->start; });
+  }
+  for (const TrueTransport& t : truth.transports) by_tag[t.tag].transports.push_back(&t);
+  return by_tag;
+}
+
+// Matches the found visits of `p` to its true visits in time order (same
+// facility, overlapping in time) and scores each match's dwell. Returns, per
+// found visit, the index of its true visit or -1 (invented).
+std::vector<int> MatchVisits(const ProductFlow& p, const TruthOfTag& truth, const TruthTolerances& tol,
+                             TruthComparison* c) {
+  const std::vector<const TrueVisit*>& tv = truth.visits;
+  std::vector<int> match(p.visits.size(), -1);
+  size_t next = 0;  // true visits before `next` are used or passed
+  for (size_t k = 0; k < p.visits.size(); ++k) {
+    const Visit& v = p.visits[k];
+    for (size_t j = next; j < tv.size(); ++j) {
+      if (tv[j]->facility_id == v.facility_id && v.dwell_start <= tv[j]->end && tv[j]->start <= v.dwell_end) {
+        match[k] = static_cast<int>(j);
+        next = j + 1;
+        break;
+      }
+    }
+    if (match[k] < 0) {
+      ++c->invented_visits;
+      Note(c, p.tag + ": invented visit at " + v.facility_id + " " + FormatIsoTimestamp(v.dwell_start));
+      continue;
+    }
+    ++c->matched_visits;
+    const TrueVisit& t = *tv[static_cast<size_t>(match[k])];
+    const double e = VisitError(v, t, c);
+    c->worst_dwell_error = std::max(c->worst_dwell_error, e);
+    c->dwell_within_wide += e <= tol.wide_time_s;
+    if (e > tol.time_s) {
+      ++c->dwell_over;
+      Note(c, p.tag + " at " + t.facility_id + ": dwell" +
+                  Format(" %+.2f s at the start, %+.2f s at the end", v.dwell_start - t.start, v.dwell_end - t.end));
+    }
+  }
+  return match;
+}
+
+// Scores the found transport `x` against its true transport `t`: duration and speed.
+void ScoreTransport(const std::string& tag, const Transport& x, const TrueTransport& t, const TruthTolerances& tol,
+                    TruthComparison* c) {
+  const std::string name = tag + " " + t.from_id + "->" + t.to_id;
+  ++c->matched_transports;
+  c->transport_matches.push_back({name, x.start - t.start, x.end - t.end, t.end - t.start, x.Duration(), t.length,
+                                  x.path_length, t.speed, x.speed, x.speed_known});
+  const double e = std::abs(x.Duration() - (t.end - t.start));
+  c->worst_transport_error = std::max(c->worst_transport_error, e);
+  if (e > tol.time_s) {
+    ++c->transport_over;
+    Note(c, name + Format(": transport %.2f s, true %.2f s", x.Duration(), t.end - t.start));
+  }
+  const double es = x.speed_known ? std::abs(x.speed / t.speed - 1.0) : std::numeric_limits<double>::infinity();
+  c->worst_speed_error = std::max(c->worst_speed_error, es);
+  if (t.length >= tol.long_hop_m) {
+    ++c->long_hops;
+    c->long_hop_speed_ok += es <= tol.speed_fraction;
+  }
+  if (!(es <= tol.speed_fraction)) {
+    ++c->speed_over;
+    Note(c, x.speed_known ? name + Format(": speed %.3f m/s, true %.3f m/s", x.speed, t.speed) : name + ": speed unknown");
+  }
+}
+
+// The transports of `p` between two consecutive matched visits, each scored
+// against the true transport between the same two true visits.
+void ScoreTransports(const ProductFlow& p, const TruthOfTag& truth, const std::vector<int>& match,
+                     const TruthTolerances& tol, TruthComparison* c) {
+  for (size_t k = 0; k < p.transports.size() && k + 1 < p.visits.size(); ++k) {
+    if (match[k] < 0 || match[k + 1] != match[k] + 1) continue;
+    const TrueVisit& from = *truth.visits[static_cast<size_t>(match[k])];
+    const TrueVisit& to = *truth.visits[static_cast<size_t>(match[k + 1])];
+    for (const TrueTransport* t : truth.transports) {
+      if (t->from_id == from.facility_id && t->to_id == to.facility_id && t->start == from.end && t->end == to.start) {
+        ScoreTransport(p.tag, p.transports[k], *t, tol, c);
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace
+
 TruthComparison CompareWithTruth(const FlowResult& flow, const FlowTruth& truth, const TruthTolerances& tol) {
   TruthComparison c;
   c.true_visits = static_cast<int>(truth.visits.size());
   c.true_transports = static_cast<int>(truth.transports.size());
-  // Per tag: true visits in time order, true transports by (from visit end, to visit start).
-  std::map<std::string, std::vector<const TrueVisit*>> visits_of;
-  for (const TrueVisit& v : truth.visits) visits_of[v.tag].push_back(&v);
-  for (auto& [tag, list] : visits_of) {
-    std::sort(list.begin(), list.end(), [](const TrueVisit* a, const TrueVisit* b) { return a->start < b->start; });
-  }
-  std::map<std::string, std::vector<const TrueTransport*>> transports_of;
-  for (const TrueTransport& t : truth.transports) transports_of[t.tag].push_back(&t);
-
-  int matched_true = 0;
+  std::map<std::string, TruthOfTag> by_tag = TruthByTag(truth);
   for (const ProductFlow& p : flow.products) {
     c.found_visits += static_cast<int>(p.visits.size());
-    const std::vector<const TrueVisit*>& tv = visits_of[p.tag];
-    std::vector<int> match(p.visits.size(), -1);
-    size_t next = 0;  // true visits before `next` are used or passed
-    for (size_t k = 0; k < p.visits.size(); ++k) {
-      const Visit& v = p.visits[k];
-      for (size_t j = next; j < tv.size(); ++j) {
-        if (tv[j]->facility_id == v.facility_id && v.dwell_start <= tv[j]->end && tv[j]->start <= v.dwell_end) {
-          match[k] = static_cast<int>(j);
-          next = j + 1;
-          break;
-        }
-      }
-      if (match[k] < 0) {
-        ++c.invented_visits;
-        Note(&c, p.tag + ": invented visit at " + v.facility_id + " " + FormatIsoTimestamp(v.dwell_start));
-        continue;
-      }
-      ++matched_true;
-      const TrueVisit& t = *tv[static_cast<size_t>(match[k])];
-      const double e = VisitError(v, t, &c);
-      c.worst_dwell_error = std::max(c.worst_dwell_error, e);
-      c.dwell_within_wide += e <= tol.wide_time_s;
-      if (e > tol.time_s) {
-        ++c.dwell_over;
-        Note(&c, p.tag + " at " + t.facility_id + ": dwell" +
-                     Format(" %+.2f s at the start, %+.2f s at the end", v.dwell_start - t.start, v.dwell_end - t.end));
-      }
-    }
-    for (size_t k = 0; k < p.transports.size() && k + 1 < p.visits.size(); ++k) {
-      if (match[k] < 0 || match[k + 1] != match[k] + 1) continue;
-      const TrueVisit& from = *tv[static_cast<size_t>(match[k])];
-      const TrueVisit& to = *tv[static_cast<size_t>(match[k + 1])];
-      const TrueTransport* t = nullptr;
-      for (const TrueTransport* cand : transports_of[p.tag]) {
-        if (cand->from_id == from.facility_id && cand->to_id == to.facility_id && cand->start == from.end &&
-            cand->end == to.start) {
-          t = cand;
-          break;
-        }
-      }
-      if (t == nullptr) continue;
-      const Transport& x = p.transports[k];
-      ++c.matched_transports;
-      c.transport_matches.push_back({p.tag + " " + t->from_id + "->" + t->to_id, x.start - t->start, x.end - t->end,
-                                     t->end - t->start, x.Duration(), t->length, x.path_length, t->speed, x.speed,
-                                     x.speed_known});
-      const double e = std::abs(x.Duration() - (t->end - t->start));
-      c.worst_transport_error = std::max(c.worst_transport_error, e);
-      const std::string name = p.tag + " " + t->from_id + "->" + t->to_id;
-      if (e > tol.time_s) {
-        ++c.transport_over;
-        Note(&c, name + Format(": transport %.2f s, true %.2f s", x.Duration(), t->end - t->start));
-      }
-      const double es = x.speed_known ? std::abs(x.speed / t->speed - 1.0) : std::numeric_limits<double>::infinity();
-      c.worst_speed_error = std::max(c.worst_speed_error, es);
-      if (t->length >= tol.long_hop_m) {
-        ++c.long_hops;
-        c.long_hop_speed_ok += es <= tol.speed_fraction;
-      }
-      if (!(es <= tol.speed_fraction)) {
-        ++c.speed_over;
-        Note(&c, x.speed_known ? name + Format(": speed %.3f m/s, true %.3f m/s", x.speed, t->speed)
-                               : name + ": speed unknown");
-      }
-    }
+    const TruthOfTag& tag_truth = by_tag[p.tag];
+    const std::vector<int> match = MatchVisits(p, tag_truth, tol, &c);
+    ScoreTransports(p, tag_truth, match, tol, &c);
   }
-  c.matched_visits = matched_true;
   c.utilisation = UtilisationOf(flow, truth);
   for (const UtilisationMatch& u : c.utilisation) {
     c.worst_utilisation_error = std::max(c.worst_utilisation_error, std::abs(u.found - u.truth));
   }
-  c.missing_visits = c.true_visits - matched_true;
+  c.missing_visits = c.true_visits - c.matched_visits;
   if (c.missing_visits > 0) Note(&c, std::to_string(c.missing_visits) + " true visits not found");
   if (c.matched_transports < c.true_transports) {
     Note(&c, std::to_string(c.true_transports - c.matched_transports) + " true transports not found");
