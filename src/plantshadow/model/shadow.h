@@ -8,6 +8,7 @@
 // Poses are the plant frame P (z up, floor z = 0; docs/frames.md).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,15 @@
 
 namespace plantshadow {
 
+// A facility's base height as measured (survey/mark_height.h), beside the plan's.
+struct FacilityHeight {
+  double planned_base = 0.0;   // metres, plant z of the base: the floor's planned height + base_height
+  double planned_sigma = 0.0;  // of planned_base (floor tolerance or survey, mounting)
+  double measured_base = 0.0;  // metres: from the tag's range alone
+  double sigma = 0.0;          // of measured_base
+  bool off_plan = false;       // |measured - planned| > 3 sqrt(sigma² + planned_sigma²)
+};
+
 struct FacilityResult {
   std::string id;
   std::string name;
@@ -31,6 +41,8 @@ struct FacilityResult {
   // Covariance of (x, y, yaw) of plant_from_facility [m², m·rad, rad²].
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   int observations = 0;
+  // Measured when the tag's range was usable; absent when the height was assumed.
+  std::optional<FacilityHeight> height;
 
   double SigmaX() const;
   double SigmaY() const;
