@@ -29,11 +29,9 @@
 #include "plantshadow/capture/capture.h"
 #include "plantshadow/core/log.h"
 #include "plantshadow/core/units.h"
-#include "plantshadow/plant/hall_truth.h"
 #include "plantshadow/plant/line_of_sight.h"
 #include "plantshadow/plant/scenarios.h"
 #include "plantshadow/survey/report.h"
-#include "plantshadow/survey/solve.h"
 
 namespace plantshadow {
 namespace {
@@ -189,170 +187,6 @@ nlohmann::json Summarise(const std::string& name, const std::vector<Run>& runs) 
           {"wall_s_median", Median(wall)}};
 }
 
-// ---------------------------------------------------------------------------
-// The real hall (issue 14): one capture per seed and truth, solved four ways.
-
-struct HallTruthCase {
-  std::string name;
-  std::string scenario;
-  FloorTolerance floor = FloorTolerance::kFlat;
-  double batch = 0.0;             // print scale of the batch
-  double per_tag_sigma = 0.0;     // and of each tag
-  bool tilt = false;              // marks tilted up to 0.5 deg
-  std::string plinth;             // a facility on a 100 mm plinth the plan does not know of
-};
-
-struct HallSolve {
-  double max_xy_mm = 0, rms_xy_mm = 0, z_xy2 = 0, max_yaw_deg = 0;
-  double beyond_2sigma = 0;     // fraction of facilities
-  int flagged_plinth = 0;       // the plinth facility flagged (0/1)
-  double plinth_xy_mm = 0;
-  int false_flags = 0;          // other facilities flagged
-  int facilities = 0;
-};
-
-// The true floor drawn per seed, plinth, tilts, print errors on top of PerturbedTruth.
-Plant RealHallTruth(const Plant& nominal, const HallTruthCase& c, unsigned seed) {
-  Plant truth = PerturbedTruth(nominal, seed);
-  SimulationSpec& sim = *truth.simulation;
-  sim.floor = {c.floor, seed, 0.85};
-  sim.print_scale = {c.batch, c.per_tag_sigma};
-  std::mt19937 rng(seed * 31u + 7u);
-  std::uniform_real_distribution<double> tilt(-DegToRad(0.5), DegToRad(0.5));
-  if (c.tilt)
-    for (const Facility& f : truth.facilities) sim.marker_tilt[f.id] = Eigen::Vector2d(tilt(rng), tilt(rng));
-  if (!c.plinth.empty()) sim.plant_from_facility.at(c.plinth).position.z() += 0.1;
-  return truth;
-}
-
-// The plant as a user who levelled the floor on a 2 m grid (σ 2 mm) would write it.
-Plant WithSurveyedGrid(const Plant& nominal, const Plant& truth, unsigned seed) {
-  Plant p = nominal;
-  const HallTruth hall(truth);
-  std::mt19937 rng(seed * 131u + 3u);
-  std::normal_distribution<double> noise(0.0, 0.002);
-  FloorGrid g;
-  g.spacing = 2.0;
-  g.nx = static_cast<int>(std::floor(p.hall.length / g.spacing)) + 1;
-  g.ny = static_cast<int>(std::floor(p.hall.width / g.spacing)) + 1;
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i) g.heights.push_back(hall.FloorHeight(i * g.spacing, j * g.spacing) + noise(rng));
-  p.floor.survey_grid = g;
-  p.floor.survey_sigma = 0.002;
-  return p;
-}
-
-HallSolve Score(const Plant& truth, const Solution& solution, const std::string& plinth) {
-  HallSolve h;
-  auto acc = CompareWithTruth(solution.shadow, truth.simulation);
-  if (!acc) return h;
-  h.max_xy_mm = acc->max_xy_error * 1e3;
-  h.rms_xy_mm = acc->rms_xy_error * 1e3;
-  h.z_xy2 = acc->mean_normalised_xy_error2;
-  h.max_yaw_deg = RadToDeg(acc->max_abs_yaw_error);
-  h.facilities = static_cast<int>(acc->facilities.size());
-  h.beyond_2sigma = h.facilities ? static_cast<double>(acc->beyond_2_sigma_xy) / h.facilities : 0.0;
-  for (const FacilityResult& f : solution.shadow.facilities) {
-    const bool flagged = f.height && f.height->off_plan;
-    if (f.id == plinth) {
-      h.flagged_plinth = flagged ? 1 : 0;
-      for (const FacilityError& e : acc->facilities)
-        if (e.id == f.id) h.plinth_xy_mm = e.xy_error * 1e3;
-    } else if (flagged) {
-      ++h.false_flags;
-    }
-  }
-  return h;
-}
-
-nlohmann::json SummariseHall(const std::string& name, const std::vector<HallSolve>& runs) {
-  std::vector<double> xy, rms, z2, yaw, beyond, plinth_xy;
-  int flagged = 0, false_flags = 0, facilities = 0;
-  for (const HallSolve& r : runs) {
-    xy.push_back(r.max_xy_mm);
-    rms.push_back(r.rms_xy_mm);
-    z2.push_back(r.z_xy2);
-    yaw.push_back(r.max_yaw_deg);
-    beyond.push_back(100.0 * r.beyond_2sigma);
-    plinth_xy.push_back(r.plinth_xy_mm);
-    flagged += r.flagged_plinth;
-    false_flags += r.false_flags;
-    facilities += r.facilities;
-  }
-  if (runs.empty()) return {{"case", name}, {"seeds", 0}};
-  std::printf("%-52s seeds %2zu  max XY %6.1f mm  RMS %5.1f mm  (err/s)^2 %5.2f  >2s %4.1f %%  max|yaw| %4.2f deg  "
-              "plinth flagged %d/%zu (XY %5.1f mm)  false flags %d/%d\n",
-              name.c_str(), runs.size(), Median(xy), Median(rms), Median(z2), Median(beyond), Median(yaw), flagged,
-              runs.size(), Median(plinth_xy), false_flags, facilities);
-  return {{"case", name},
-          {"seeds", runs.size()},
-          {"max_xy_error_mm_median", Median(xy)},
-          {"rms_xy_error_mm_median", Median(rms)},
-          {"mean_normalised_xy_error_squared_median", Median(z2)},
-          {"beyond_2_sigma_percent_median", Median(beyond)},
-          {"max_abs_yaw_error_deg_median", Median(yaw)},
-          {"plinth_flagged", flagged},
-          {"plinth_xy_error_mm_median", Median(plinth_xy)},
-          {"false_flags", false_flags},
-          {"facilities", facilities}};
-}
-
-// Every case's captures, solved measured (row-3 prior), measured with a surveyed
-// grid, assumed (the method before issue 14) and by the paper method.
-bool RunRealHall(AprilTagDetector& detector, int seeds, int first_seed, nlohmann::json* out) {
-  const HallTruthCase cases[] = {
-      {"learning-factory DIN row 3 + PR1 plinth", "learning-factory", FloorTolerance::kDin18202Row3, 0.0, 0.0005,
-       true, "PR1"},
-      {"learning-factory DIN row 3 + PR1 plinth + batch 0.5 %", "learning-factory", FloorTolerance::kDin18202Row3,
-       0.005, 0.0005, true, "PR1"},
-      {"learning-factory flat", "learning-factory", FloorTolerance::kFlat, 0.0, 0.0, false, ""},
-      {"paper-line DIN row 3", "paper-line", FloorTolerance::kDin18202Row3, 0.0, 0.0005, true, ""},
-      {"paper-line flat", "paper-line", FloorTolerance::kFlat, 0.0, 0.0, false, ""},
-  };
-  bool ok = true;
-  for (const HallTruthCase& c : cases) {
-    auto nominal = LoadScenario(c.scenario);
-    if (!nominal.ok()) return std::cerr << nominal.error().ToString() << "\n", false;
-    std::vector<HallSolve> measured, surveyed, assumed, paper;
-    for (int seed = first_seed; seed < first_seed + seeds; ++seed) {
-      const Plant truth = RealHallTruth(*nominal, c, static_cast<unsigned>(seed));
-      auto camera = OpenCamera(truth, "", truth.simulation->seed);
-      if (!camera.ok()) return std::cerr << camera.error().ToString() << "\n", false;
-      CaptureOptions options;
-      auto capture = RunCapture(*nominal, **camera, detector, options);
-      if (!capture.ok()) {
-        std::cerr << c.name << " seed " << seed << ": " << capture.error().ToString() << "\n";
-        ok = false;
-        continue;
-      }
-      const Observations& o = capture->observations;
-      const Plant grid = WithSurveyedGrid(*nominal, truth, static_cast<unsigned>(seed));
-      SolveOptions assumed_options;
-      assumed_options.height = HeightMode::kAssumed;
-      SolveOptions paper_options;
-      paper_options.method = SolveMethod::kPaper;
-      auto solve = [&](const Plant& plant, const SolveOptions& opt, std::vector<HallSolve>* into) {
-        auto s = SolveShadow(plant, o, opt);
-        if (!s.ok()) {
-          std::cerr << c.name << " seed " << seed << ": " << s.error().ToString() << "\n";
-          ok = false;
-          return;
-        }
-        into->push_back(Score(truth, *s, c.plinth));
-      };
-      solve(*nominal, SolveOptions{}, &measured);
-      solve(grid, SolveOptions{}, &surveyed);
-      solve(*nominal, assumed_options, &assumed);
-      solve(*nominal, paper_options, &paper);
-    }
-    out->push_back(SummariseHall(c.name + ", measured", measured));
-    out->push_back(SummariseHall(c.name + ", measured, 2 m grid", surveyed));
-    out->push_back(SummariseHall(c.name + ", assumed", assumed));
-    out->push_back(SummariseHall(c.name + ", paper method", paper));
-  }
-  return ok;
-}
-
 int Main(int argc, char** argv) {
   CLI::App app{"scan benchmark: whole captures on the virtual camera against the truth"};
   std::string json_path;
@@ -382,10 +216,7 @@ int Main(int argc, char** argv) {
   app.add_option("--first-seed", first_seed,
                  "First seed of each case (seeds first_seed, first_seed + 1, ...)");
   app.add_flag("-v,--verbose", verbose, "Log debug messages (the scans' steps)");
-  int hall_seeds = 0;
-  app.add_option("--hall-seeds", hall_seeds,
-                 "Seeds of the real-hall cases (issue 14: floors, plinth, print scale; each solved measured, "
-                 "with a surveyed grid, assumed and by the paper method); 0 skips them");
+
   CLI11_PARSE(app, argc, argv);
   if (verbose) SetLogLevel(LogLevel::kDebug);
 
@@ -424,7 +255,6 @@ int Main(int argc, char** argv) {
       runs->push_back(*r);
     }
   };
-  if (hall_seeds > 0 && !RunRealHall(*detector, hall_seeds, first_seed, &out)) ok = false;
   std::vector<Run> fast, paper;
   run_cases(*line, seeds, ScanStrategy::kFast, SolveMethod::kAdjusted, "paper-line fast+adjusted", &fast);
   run_cases(*line, paper_seeds, ScanStrategy::kPaper, SolveMethod::kPaper, "paper-line paper+paper", &paper);
