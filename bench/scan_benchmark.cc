@@ -216,7 +216,6 @@ int Main(int argc, char** argv) {
   app.add_option("--first-seed", first_seed,
                  "First seed of each case (seeds first_seed, first_seed + 1, ...)");
   app.add_flag("-v,--verbose", verbose, "Log debug messages (the scans' steps)");
-
   CLI11_PARSE(app, argc, argv);
   if (verbose) SetLogLevel(LogLevel::kDebug);
 
