@@ -10,21 +10,31 @@ namespace plantshadow {
 double RangedMarkEstimate::SigmaZ() const { return std::sqrt(covariance_xyz(2, 2)); }
 
 Result<TagRange> RangeFromQuad(const std::array<Eigen::Vector3d, 4>& corners, const Eigen::Vector3d& centre,
-                               const Eigen::Vector3d& normal, double quad_edge, double quad_edge_px,
-                               double pixel_sigma) {
-  if (!centre.allFinite() || !normal.allFinite() || !(quad_edge > 0.0) || !(quad_edge_px > 0.0) ||
-      !(pixel_sigma >= 0.0) || !std::isfinite(quad_edge) || !std::isfinite(quad_edge_px) ||
+                               const Eigen::Vector3d& normal, double quad_edge, double focal_px, double pixel_sigma) {
+  if (!centre.allFinite() || !normal.allFinite() || !(quad_edge > 0.0) || !(focal_px > 0.0) ||
+      !(pixel_sigma >= 0.0) || !std::isfinite(quad_edge) || !std::isfinite(focal_px) ||
       std::abs(centre.norm() - 1.0) > 1e-6 || std::abs(normal.norm() - 1.0) > 1e-6)
     return MakeError(ErrorCode::kInvalidArgument,
-                     "tag range: finite unit bearing and normal, edge > 0 m and > 0 px, pixel σ >= 0 expected");
+                     "tag range: finite unit bearing and normal, edge > 0 m, focal length > 0 px, pixel σ >= 0 expected");
   const double nc = normal.dot(centre);
   std::array<Eigen::Vector3d, 4> x;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (size_t i = 0; i < 4; ++i) {
     const double ni = normal.dot(corners[i]);
     if (!corners[i].allFinite() || std::abs(ni) < 1e-9 || nc / ni <= 0.0)
       return MakeError(ErrorCode::kDegenerate, "tag range: a corner ray misses the tag's plane");
     x[i] = (nc / ni) * corners[i];
+    mean += x[i] / 4.0;
   }
+  // The extent across the view (perpendicular to the ray and the normal): a tilt
+  // of the tag's plane changes it only to second order, the foreshortened extent
+  // along the view to first (by tilt * tan of the viewing angle).
+  Eigen::Vector3d across = normal.cross(centre);
+  if (across.norm() < 1e-9) across = normal.unitOrthogonal();  // seen face-on: any in-plane axis
+  across.normalize();
+  double sum2 = 0.0;
+  for (const Eigen::Vector3d& xi : x) sum2 += std::pow(across.dot(xi - mean), 2);
+  const double s_across = std::sqrt(sum2);  // = the edge at r = 1 for a square of any in-plane rotation
   std::array<double, 6> lengths;
   for (size_t i = 0; i < 4; ++i) lengths[i] = (x[(i + 1) % 4] - x[i]).norm();
   lengths[4] = (x[2] - x[0]).norm() / std::sqrt(2.0);
@@ -33,9 +43,11 @@ Result<TagRange> RangeFromQuad(const std::array<Eigen::Vector3d, 4>& corners, co
   for (double l : lengths) s += l / 6.0;
   double spread = 0.0;
   for (double l : lengths) spread += (l - s) * (l - s) / 6.0;
+  if (!(s_across > 0.0)) return MakeError(ErrorCode::kDegenerate, "tag range: the quad has no extent");
   TagRange out;
-  out.range = quad_edge / s;
-  out.relative_sigma = pixel_sigma / (std::sqrt(2.0) * quad_edge_px);
+  out.range = quad_edge / s_across;
+  // Four corner coordinates across, each with σ_px / f: σ_s / s = σ_px / (f s).
+  out.relative_sigma = pixel_sigma / (focal_px * s_across);
   out.shape_residual = std::sqrt(spread) / s;
   return out;
 }

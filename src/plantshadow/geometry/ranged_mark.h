@@ -6,11 +6,15 @@
 // u_i, lie on the plane through r u_c (u_c the centre's bearing) at
 //   x_i(r) = r (n . u_c) / (n . u_i) u_i,
 // so every length on the tag scales with r: r = e / s_1, s_1 the square's edge
-// at r = 1, estimated as the mean of its 4 edges and its 2 diagonals / sqrt 2.
-// Relative σ of r from corner noise σ_px on a quad of mean edge e_px pixels: the
-// scale of a least-squares similarity fit of 4 points, σ_px / (sqrt 2 e_px).
-// `shape_residual`: the RMS of those 6 lengths about s_1, relative to s_1: a
-// square gives ~σ_px / e_px, a corner off or a tag partly hidden far more.
+// at r = 1, measured ACROSS the view: with a = unit(n x u_c),
+//   s_1 = sqrt(sum_i (a . (x_i(1) - mean))²)
+// (for a square of edge s at any in-plane rotation the sum is s²). A tag tilted
+// off its assumed plane by δ changes this to second order only; the extent along
+// the view changes by δ tan(viewing angle) (1.5 % at 0.5 deg and 60 deg).
+// Relative σ of r from corner noise σ_px at focal length f: σ_px / (f s_1).
+// `shape_residual`: the RMS of the 4 edges and 2 diagonals / sqrt 2 about their
+// mean, relative: a square gives ~σ_px / e_px plus the tilt's distortion, a
+// corner far off or a tag partly hidden far more.
 //
 // Position (MarkFromRangeAndPrior). Unknown x in P. With w = R u (the bearing in
 // P), x = c + r w, and two measurements of r:
@@ -47,7 +51,7 @@ struct TagRange {
 
 Result<TagRange> RangeFromQuad(const std::array<Eigen::Vector3d, 4>& corner_bearings_in_camera,
                                const Eigen::Vector3d& centre_bearing_in_camera, const Eigen::Vector3d& normal_in_camera,
-                               double quad_edge, double quad_edge_px, double pixel_sigma);
+                               double quad_edge, double focal_px, double pixel_sigma);
 
 struct RangedMarkInput {
   Eigen::Vector3d bearing_in_camera = Eigen::Vector3d::UnitZ();  // unit

@@ -44,15 +44,24 @@ TEST(RangedMark, RangeFromAnExactQuadIsExactAndAHiddenCornerShows) {
   ASSERT_TRUE(r.ok()) << r.error().ToString();
   EXPECT_NEAR(r->range, (x - cam.plant_from_camera.translation).norm(), 1e-9);
   EXPECT_LT(r->shape_residual, 1e-9);
-  EXPECT_NEAR(r->relative_sigma, 0.1 / (std::sqrt(2.0) * 90.0), 1e-15);
+  EXPECT_NEAR(r->relative_sigma, 0.1 / (90.0 * 0.06 / r->range), 1e-12);  // focal 90 px here
   // A printed scale of +0.5 %: the range reads 0.5 % short.
   const auto big = CornerBearings(cam.plant_from_camera, x, 0.06 * 1.005, tilt);
   EXPECT_NEAR(RangeFromQuad(big, centre, normal, 0.06, 90.0, 0.1)->range * 1.005,
               (x - cam.plant_from_camera.translation).norm(), 1e-9);
   auto off = corners;
-  off[2] = (off[2] + Eigen::Vector3d(2e-4, 0, 0)).normalized();  // one corner a few pixels off
-  EXPECT_GT(RangeFromQuad(off, centre, normal, 0.06, 90.0, 0.1)->shape_residual, 0.005);  // QuadIsSquare's floor
-  EXPECT_FALSE(RangeFromQuad(corners, centre, -centre.cross(normal).normalized().cross(centre).normalized(), 0.06, 0, 0.1).ok());
+  off[2] = (off[2] + Eigen::Vector3d(2e-3, 0, 0)).normalized();  // one corner far off
+  EXPECT_GT(RangeFromQuad(off, centre, normal, 0.06, 90.0, 0.1)->shape_residual, 0.03);  // beyond QuadIsSquare's floor
+  EXPECT_FALSE(RangeFromQuad(corners, centre, normal, 0.06, 0, 0.1).ok());
+  // A tag tilted 0.5 deg off the plane assumed, seen 60 deg off its normal: the range stays within 0.05 %.
+  const Eigen::Vector3d far(10.0 + 12.0 * std::cos(0.3), 8.0 + 12.0 * std::sin(0.3), 0.0);  // ~63 deg off the nadir
+  const Eigen::Vector3d u_far = (Inverse(cam.plant_from_camera) * far).normalized();
+  const Eigen::Vector3d up = cam.plant_from_camera.RotationMatrix().transpose() * Eigen::Vector3d::UnitZ();
+  for (const Eigen::Matrix3d& tilted : {Eigen::Matrix3d(RotX(DegToRad(0.5))), Eigen::Matrix3d(RotY(DegToRad(0.5)))}) {
+    auto t = RangeFromQuad(CornerBearings(cam.plant_from_camera, far, 0.06, tilted), u_far, up, 0.06, 900.0, 0.1);
+    ASSERT_TRUE(t.ok());
+    EXPECT_NEAR(t->range / (far - cam.plant_from_camera.translation).norm(), 1.0, 5e-4);
+  }
 }
 
 TEST(RangedMark, WithoutARangeAndAnExactPriorItIsTheRayPlaneCut) {

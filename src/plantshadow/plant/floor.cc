@@ -88,7 +88,7 @@ FloorField FloorField::Make(const FloorTruthSpec& spec, double length, double wi
   std::mt19937 rng(spec.seed * 2654435761u + 97u);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const double lambda_min = 1.5;
-  const double lambda_max = 3.0 * std::max(length, width);
+  const double lambda_max = 1.5 * std::max(length, width);
   for (int i = 0; i < kWaves; ++i) {
     const double lambda = lambda_min * std::pow(lambda_max / lambda_min, unit(rng));
     const double direction = 2.0 * kPi * unit(rng);
@@ -118,6 +118,16 @@ FloorField FloorField::Make(const FloorTruthSpec& spec, double length, double wi
     }
     ratio = std::max(ratio, worst / FlatnessLimit(spec.tolerance, d));
   }
+  // And its whole range: within twice the 15 m limit (a tilt has no Stichmaß, but a
+  // floor tilted by centimetres is no finished floor; issue 14's example: 0 .. 24 mm).
+  double lo = 1e300, hi = -1e300;
+  for (double x = 0.0; x <= length; x += 0.5)
+    for (double y = 0.0; y <= width; y += 0.5) {
+      const double h = f.RawHeight({x, y});
+      lo = std::min(lo, h);
+      hi = std::max(hi, h);
+    }
+  ratio = std::max(ratio, (hi - lo) / (2.0 * FlatnessLimit(spec.tolerance, 15.0)));
   f.scale_ = ratio > 0.0 ? spec.fill / ratio : 0.0;
   f.worst_ratio_ = ratio > 0.0 ? spec.fill : 0.0;
   // Mean 0 over the hall (a 0.5 m grid).

@@ -15,10 +15,11 @@
 // standard says; beyond 15 m the 15 m value holds).
 //
 // Truth (FloorField): h(x, y) = s * sum_k a_k cos(k_k . (x, y) + phi_k) - mean,
-// 48 plane waves of wavelengths 1.5 m .. 3 x the hall (log-uniform, amplitude
+// 48 plane waves of wavelengths 1.5 m .. 1.5 x the hall (log-uniform, amplitude
 // proportional to the wavelength, directions and phases uniform), drawn from
 // the seed; s is chosen so that the worst Stichmaß over sampled chords of every
-// tabled distance that fits in the hall is `fill` times the row's limit. The
+// tabled distance that fits in the hall, and the field's whole range over the
+// hall against twice the 15 m limit, are at most `fill` times their limit. The
 // mean over the hall is 0: half the floor lies below the nominal z = 0.
 //
 // Knowledge (FloorKnowledge::PriorAt): the height the plan assumes at (x, y) and

@@ -12,7 +12,7 @@ namespace {
 
 constexpr double kUnknownBatchSigma = 0.005;  // a printer's scale error, 0.1-0.5 % (DESIGN.md)
 constexpr double kSquareFactor = 5.0;
-constexpr double kSquareFloor = 0.005;
+constexpr double kSquareFloor = 0.02;  // a 0.5 deg tilt seen at 60 deg distorts the quad by ~1 %
 
 }  // namespace
 
@@ -24,8 +24,8 @@ Result<MeasuredQuad> TagRangeOf(const Observations& o, const TagObservation& t, 
   MeasuredQuad q;
   for (size_t c = 0; c < 4; ++c) q.edge_px += (t.corners[(c + 1) % 4] - t.corners[c]).norm() / 4.0;
   q.pixel_sigma = std::max(o.pixel_sigma, min_pixel_sigma);
-  auto range = RangeFromQuad(corners, centre, (r_pc.transpose() * normal_in_plant).normalized(), quad_edge, q.edge_px,
-                             q.pixel_sigma);
+  auto range = RangeFromQuad(corners, centre, (r_pc.transpose() * normal_in_plant).normalized(), quad_edge,
+                             t.intrinsics.fx, q.pixel_sigma);
   if (!range.ok()) return range.error();
   q.range = *range;
   return q;
