@@ -12,7 +12,7 @@ namespace {
 
 constexpr double kUnknownBatchSigma = 0.005;  // a printer's scale error, 0.1-0.5 % (DESIGN.md)
 constexpr double kSquareFactor = 5.0;
-constexpr double kSquareFloor = 0.02;  // a 0.5 deg tilt seen at 60 deg distorts the quad by ~1 %
+constexpr double kSquareFloor = 0.005;
 
 }  // namespace
 

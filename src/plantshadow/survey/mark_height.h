@@ -16,7 +16,7 @@
 //   mark range r = r_quad / k, σ_r² = r² (σ_quad² + σ_print² + (σ_k / k)²),
 //              σ_print the plant file's markers.print_scale_sigma (per tag).
 //   square?    QuadIsSquare: the quad's shape residual within 5 times what the
-//              corner noise gives (and 2 %: a 0.5 deg tilt seen at 60 deg distorts it by ~1 %): else the range is not used (a
+//              corner noise gives (and 0.5 %): a mark tilted 0.5 deg seen at 60 deg is distorted by ~1 % and so falls back to the plan's height too (hall_benchmark: with a 2 % floor learning-factory row 3 gave 53 mm max XY, with 0.5 % 28.5 mm): else the range is not used (a
 //              corner off, the tag partly hidden) and the caller says so.
 //   plan test  CheckHeight: d = z_range - z_plan, σ_d² = σ_range² + σ_plan²;
 //              off plan when |d| > 3 σ_d. HeightMessage words it for people:
