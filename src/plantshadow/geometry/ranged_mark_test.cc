@@ -17,7 +17,12 @@ CameraPoseWithCovariance Camera() {
   c.plant_from_camera = Rigid3d(Eigen::Matrix3d(RotZ(0.3) * RotX(kPi)), Eigen::Vector3d(10.0, 8.0, 6.0));
   Eigen::Matrix<double, 6, 1> d;
   d << 2e-4, 2e-4, 3e-4, 0.004, 0.004, 0.006;
-  Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Random() * 0.3 + Eigen::Matrix<double, 6, 6>::Identity();
+  // A fixed, seeded correlation (not Eigen's Random: its state depends on the tests run before).
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Identity();
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) a(i, j) += u(rng);
   c.covariance = d.asDiagonal() * (a * a.transpose()) * d.asDiagonal();
   return c;
 }
@@ -136,8 +141,10 @@ TEST(RangedMark, CovarianceMatchesMonteCarloWithRangeAndPrior) {
     EXPECT_NEAR(std::sqrt(empirical(i, i)), std::sqrt(predicted->covariance_xyz(i, i)),
                 0.1 * std::sqrt(predicted->covariance_xyz(i, i)))
         << "axis " << i;
-  // The range pulls the height: σ_z far below the prior's 7.5 mm.
-  EXPECT_LT(predicted->SigmaZ(), 0.0075);
+  // The range pulls the height: σ_z well below the prior's alone.
+  RangedMarkInput prior_only = in;
+  prior_only.range.reset();
+  EXPECT_LT(predicted->SigmaZ(), 0.8 * MarkFromRangeAndPrior(cam, prior_only)->SigmaZ());
 }
 
 TEST(RangedMark, BadInputIsRefused) {
