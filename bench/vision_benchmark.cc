@@ -11,9 +11,12 @@
 // independent renderer (testing/independent_tag_render.h: exact pinhole,
 // supersampled coverage, blur and noise in linear light, then the camera's
 // response and JPEG), 24 tags per set and family, quads 40..120 px, tilted up
-// to 35 degrees. For our detector and for plain libapriltag at its defaults with
+// to 35 degrees. For our detector (linearising with the set's response, as its
+// camera profile states it), for ours as it was before (edge fit on the encoded
+// grey levels, fixed threshold 20) and for plain libapriltag at its defaults with
 // the same error bits: recall (right id found) and the worst-corner error of
-// each found tag (median, 90 %, max; signed mean of the outward offset).
+// each found tag (median, 90 %, max; signed mean of the outward offset), and the
+// RMS error of a single corner (the corner noise an error model should use).
 // The check first: on the linear set our detector must find every tag with a
 // median worst-corner error below 0.15 px, else the benchmark fails.
 // Usage: vision_benchmark [--json FILE] [--image-sets-only] [benchmark flags]
@@ -219,6 +222,7 @@ struct CornerStats {
   int wrong_id = 0;
   std::vector<double> worst_px;
   double outward_sum_px = 0.0;
+  double squared_sum_px2 = 0.0;  // of every corner's error, for the RMS corner error
   int outward_count = 0;
 };
 
@@ -231,6 +235,7 @@ void Score(const std::array<Eigen::Vector2d, 4>& truth, const std::array<Eigen::
   for (size_t k = 0; k < 4; ++k) {
     worst = std::max(worst, (found[k] - truth[k]).norm());
     stats.outward_sum_px += (found[k] - truth[k]).dot((truth[k] - centre).normalized());
+    stats.squared_sum_px2 += (found[k] - truth[k]).squaredNorm();
     ++stats.outward_count;
   }
   stats.worst_px.push_back(worst);
@@ -288,6 +293,19 @@ struct DetectorUnderTest {
   const PlainLibapriltag* plain = nullptr;
 };
 
+// The response a camera profile would state for a set (vision/camera_response.h).
+CameraResponse ResponseOf(independent::Response r) {
+  switch (r) {
+    case independent::Response::kLinear:
+      return CameraResponse::Linear();
+    case independent::Response::kGamma22:
+      return CameraResponse::Gamma(2.2);
+    case independent::Response::kSrgb:
+      return CameraResponse::Srgb();
+  }
+  return CameraResponse::Srgb();
+}
+
 double Quantile(std::vector<double> v, double q) {
   if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
@@ -304,19 +322,27 @@ nlohmann::json RunImageSets(bool* check_ok) {
   const independent::Pinhole cam;
   nlohmann::json out = nlohmann::json::array();
   *check_ok = true;
-  std::printf("%-30s %-18s %-26s %7s %9s %9s %9s %9s\n", "image set", "family", "detector", "recall",
-              "median px", "p90 px", "max px", "outward");
+  std::printf("%-24s %-17s %-28s %7s %9s %9s %9s %9s %8s\n", "image set", "family", "detector", "recall",
+              "median px", "p90 px", "max px", "outward", "rms px");
   for (const FamilyUnderTest& family : families) {
     AprilTagDetectorOptions options;
     options.families = {family.name};
     options.error_bits = family.error_bits;
-    const AprilTagDetector ours = AprilTagDetector::Create(options).value();
+    // Ours as before this change: the edge fit on the encoded grey levels, a fixed threshold of 20.
+    AprilTagDetectorOptions before = options;
+    before.response = CameraResponse::Linear();
+    before.adaptive_threshold = false;
+    const AprilTagDetector ours_before = AprilTagDetector::Create(before).value();
     const PlainLibapriltag plain(family);
-    const std::vector<DetectorUnderTest> detectors = {
-        {"ours", &ours, nullptr},
-        {"libapriltag_default", nullptr, &plain},
-    };
     for (const ImageSet& set : ImageSets()) {
+      // Ours with the set's camera response as its profile states it.
+      options.response = ResponseOf(set.imaging.response);
+      const AprilTagDetector ours = AprilTagDetector::Create(options).value();
+      const std::vector<DetectorUnderTest> detectors = {
+          {"ours", &ours, nullptr},
+          {"ours_encoded_fit_threshold20", &ours_before, nullptr},
+          {"libapriltag_default", nullptr, &plain},
+      };
       std::vector<CornerStats> stats(detectors.size());
       std::mt19937_64 rng(0x5eed + std::hash<std::string>{}(set.name) % 1000);
       std::uniform_real_distribution<double> size_px(40.0, 120.0);
@@ -355,14 +381,16 @@ nlohmann::json RunImageSets(bool* check_ok) {
         const CornerStats& s = stats[d];
         const double median = Quantile(s.worst_px, 0.5), p90 = Quantile(s.worst_px, 0.9), max = Quantile(s.worst_px, 1.0);
         const double outward = s.outward_count > 0 ? s.outward_sum_px / s.outward_count : std::nan("");
-        std::printf("%-30s %-18s %-26s %3d/%-3d %9.3f %9.3f %9.3f %+9.3f%s\n", set.name.c_str(), family.name.c_str(),
-                    detectors[d].name.c_str(), s.found, s.tags, median, p90, max, outward,
+        const double rms = s.outward_count > 0 ? std::sqrt(s.squared_sum_px2 / s.outward_count) : std::nan("");
+        std::printf("%-24s %-17s %-28s %3d/%-3d %9.3f %9.3f %9.3f %+9.3f %8.3f%s\n", set.name.c_str(),
+                    family.name.c_str(), detectors[d].name.c_str(), s.found, s.tags, median, p90, max, outward, rms,
                     s.wrong_id > 0 ? "  (wrong ids!)" : "");
         out.push_back({{"set", set.name}, {"family", family.name}, {"error_bits", family.error_bits},
                        {"detector", detectors[d].name}, {"found", s.found}, {"tags", s.tags},
                        {"wrong_id", s.wrong_id}, {"median_worst_corner_px", median}, {"p90_worst_corner_px", p90},
-                       {"max_worst_corner_px", max}, {"mean_outward_px", outward}});
-        if (set.name == "linear_blur0.6" && detectors[d].ours != nullptr &&
+                       {"max_worst_corner_px", max}, {"mean_outward_px", outward},
+                       {"rms_corner_px", rms}});
+        if (set.name == "linear_blur0.6" && d == 0 &&
             (s.found != s.tags || !(median < 0.15) || s.wrong_id > 0)) {
           std::fprintf(stderr, "check failed: %s on %s: %d/%d found, median %.3f px\n", family.name.c_str(),
                        set.name.c_str(), s.found, s.tags, median);

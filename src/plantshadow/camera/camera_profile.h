@@ -16,6 +16,9 @@
 //   axes: {tilt_slope, tilt_bias_deg, tilt_offset_deg, pan_offset_deg, tilt_axis_offset_deg}
 //   backlash: {pan_deg, tilt_deg}
 //   repeatability: {range_at_approach_speed_deg, readout_resolution_deg}
+//   response: srgb | linear | gamma <g> | {table: [256 linear values, one per code]}
+//     (the camera response the detector linearises with before its sub-pixel
+//     edge fit, vision/camera_response.h; default srgb, what IP cameras deliver)
 #pragma once
 
 #include <filesystem>
@@ -24,6 +27,7 @@
 #include "plantshadow/camera/zoom_model.h"
 #include "plantshadow/core/error.h"
 #include "plantshadow/geometry/axis_correction.h"
+#include "plantshadow/vision/camera_response.h"
 
 namespace plantshadow {
 
@@ -35,6 +39,7 @@ struct CameraProfile {
   double tilt_backlash = 0.0;
   double repeatability_range = 0.0;  // radians, at the approach speed
   double readout_resolution = 0.0;   // radians
+  CameraResponse response = CameraResponse::Srgb();
 
   // The correction for readings taken after a move toward increasing pan and
   // tilt (the scan's approach): the axes lag by half their backlash.

@@ -150,7 +150,7 @@ struct ImagingModel {
   // The camera response of the frames (vision/camera_response.h): "linear",
   // "srgb" or "gamma <g>". The scene's light is linear; blur mixes it before
   // the response encodes it, as in a real camera.
-  std::string response = "linear";
+  std::string response = "srgb";
   double exposure = 1.0;   // gain on the scene's light; above about 1.15 the white paper clips (over-exposure)
   double contrast = 1.0;   // lighting contrast: light' = c light + (1 - c) half scale (veiling glare, haze)
   double exposure_time_s = 0.01;  // shutter: how far a frame exposed while the head moves is smeared

@@ -281,6 +281,37 @@ TEST(RendererTest, MotionBlurIsABoxAlongTheMotion) {
   EXPECT_GT(smear, 10.0 * model_error);  // and it does smear
 }
 
+// The virtual camera draws the plant file's family, and a detector of that family
+// (its default error bits: 2 for tag36h11 and tagStandard41h12) finds the tags at
+// their true corners, as the tagStandard52h13 default does (what capture relies on).
+TEST(RendererTest, EveryFamilyIsDrawnAndFoundAtItsTrueCorners) {
+  for (const std::string family : {"tag36h11", "tagStandard41h12", "tagStandard52h13"}) {
+    Plant plant = TestPlant();
+    plant.markers.family = family;
+    const SceneRenderer renderer = MakeRenderer(plant);
+    AprilTagDetectorOptions options;
+    options.families = {family};
+    options.response = ParseCameraResponse(plant.simulation->imaging.response).value();
+    const AprilTagDetector detector = AprilTagDetector::Create(options).value();
+    int checked = 0;
+    for (const int aimed : {0, 1, 10}) {
+      const RenderView view = ViewAt(plant, AimAt(plant, TagById(renderer, aimed).plant_from_tag.translation), 3000.0);
+      const std::vector<TagDetection> found = detector.Detect(renderer.Render(view)).value();
+      for (const TagTruth& t : renderer.Truth(view)) {
+        if (!t.fully_visible || t.min_edge_px < 50.0) continue;
+        const TagDetection* d = nullptr;
+        for (const TagDetection& x : found)
+          if (x.id == t.tag_id) d = &x;
+        ASSERT_NE(d, nullptr) << family << " tag " << t.tag_id;
+        EXPECT_EQ(d->family, family);
+        for (size_t k = 0; k < 4; ++k) EXPECT_LT((d->corners[k] - t.corners[k]).norm(), 0.3) << family;
+        ++checked;
+      }
+    }
+    EXPECT_GE(checked, 3) << family;
+  }
+}
+
 TEST(RendererTest, BadSceneInputIsATypedError) {
   Plant plant = TestPlant();
   plant.simulation->plant_from_facility.erase("F1");
