@@ -25,6 +25,14 @@ Result<CaptureResult> RunCapture(const Plant& plant, PtzCamera& camera, AprilTag
   return RunCapture(plant, camera, detector, options, &state, {});
 }
 
+AprilTagDetectorOptions DetectorOptionsFor(const Plant& plant, const CameraProfile& profile) {
+  AprilTagDetectorOptions options;
+  options.families = {plant.markers.family};
+  options.error_bits = kFamilyErrorBits;
+  options.response = profile.response;
+  return options;
+}
+
 Result<ScanSetup> PrepareScan(const Plant& plant, const CaptureOptions& options) {
   ScanSetup setup{options.profile.value_or(DefaultCameraProfile()), DefaultScanOptions(options.strategy)};
   PS_RETURN_IF_ERROR(setup.profile.Check());
