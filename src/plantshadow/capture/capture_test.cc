@@ -51,7 +51,9 @@ TEST(Capture, EveryFamilyOfThePlantFileIsTheOneDetected) {
     ASSERT_TRUE(camera.ok()) << camera.error().ToString();
     auto capture = RunCapture(*plant, **camera, *detector, {});
     ASSERT_TRUE(capture.ok()) << family << ": " << capture.error().ToString();
-    EXPECT_TRUE(capture->observations.missing_tags.empty()) << family;
+    std::string missing;
+    for (int id : capture->observations.missing_tags) missing += " " + std::to_string(id);
+    EXPECT_TRUE(capture->observations.missing_tags.empty()) << family << ": missing" << missing;
     auto acc = CompareWithTruth(capture->solution.shadow, plant->simulation);
     ASSERT_TRUE(acc.has_value());
     EXPECT_EQ(acc->facilities.size(), plant->facilities.size()) << family;
