@@ -1,5 +1,4 @@
-// Tests only: one detector with the detector's defaults (apriltag_detector.h:
-// tagStandard52h13, 1 error bit, the sRGB response of the virtual camera's frames),
+// Tests only: one detector with libapriltag's defaults (apriltag_detector.h),
 // created on first use and shared by the tests of an executable, since creating
 // one builds the family's code table.
 #pragma once
