@@ -469,26 +469,6 @@ Result<FacilityResult> TieFacility(const JointPoint& p, const std::vector<Facili
 
 namespace {
 
-PlanarEstimate CombineJointEstimates(const std::vector<PlanarEstimate>& estimates) {
-  if (estimates.size() == 1) return estimates[0];
-  Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
-  const double yaw0 = estimates[0].yaw;
-  double z = 0.0;
-  for (const auto& e : estimates) {
-    const Eigen::Matrix3d w = e.covariance.inverse();
-    info += w;
-    weighted += w * Eigen::Vector3d(e.position.x(), e.position.y(), yaw0 + WrapAngle(e.yaw - yaw0));
-    z += e.position.z() / static_cast<double>(estimates.size());
-  }
-  PlanarEstimate out;
-  out.covariance = info.inverse();
-  const Eigen::Vector3d mean = out.covariance * weighted;
-  out.position = {mean.x(), mean.y(), z};
-  out.yaw = WrapAngle(mean.z());
-  return out;
-}
-
 // Every facility: from its tie point, or from the one camera that saw it.
 Status LocateFacilities(const Plant& plant, const JointState& s, const JointSolveOptions& o, JointSolution& out) {
   const double quad_edge = plant.markers.QuadEdge();
@@ -514,7 +494,7 @@ Status LocateFacilities(const Plant& plant, const JointState& s, const JointSolv
         facilities.push_back(e->facility);
         ++sightings;
       }
-      per_camera.push_back({CombineJointEstimates(markers), CombineJointEstimates(facilities)});
+      per_camera.push_back({CombinePlanarEstimates(markers), CombinePlanarEstimates(facilities)});
     }
     FacilityResult fr = FacilityEntry(f);
     if (per_camera.empty()) {

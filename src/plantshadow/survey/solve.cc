@@ -33,28 +33,6 @@ double HomographyYawSigma(const TagObservation& t, double pixel_sigma) {
   return edge > 0 ? pixel_sigma * std::sqrt(2.0) / (2.0 * edge) : 0.0;
 }
 
-// Information-weighted mean of planar estimates (yaw unwrapped about the first).
-PlanarEstimate Combine(const std::vector<PlanarEstimate>& estimates) {
-  if (estimates.size() == 1) return estimates[0];
-  Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
-  const double yaw0 = estimates[0].yaw;
-  double z = 0.0;
-  for (const auto& e : estimates) {
-    const Eigen::Matrix3d w = e.covariance.inverse();
-    const Eigen::Vector3d v(e.position.x(), e.position.y(), yaw0 + WrapAngle(e.yaw - yaw0));
-    info += w;
-    weighted += w * v;
-    z += e.position.z() / static_cast<double>(estimates.size());
-  }
-  PlanarEstimate out;
-  out.covariance = info.inverse();
-  const Eigen::Vector3d mean = out.covariance * weighted;
-  out.position = {mean.x(), mean.y(), z};
-  out.yaw = WrapAngle(mean.z());
-  return out;
-}
-
 Status CheckInputs(const Observations& observations, const SolveOptions& options) {
   PS_RETURN_IF_ERROR(options.Check());
   PS_RETURN_IF_ERROR(observations.axis_correction.Check());
@@ -162,8 +140,8 @@ Result<FacilityResult> SolveFacility(const Facility& f, const std::vector<Sighti
     markers.push_back(est->marker);
     facilities.push_back(est->facility);
   }
-  const PlanarEstimate marker = Combine(markers);
-  const PlanarEstimate facility = Combine(facilities);
+  const PlanarEstimate marker = CombinePlanarEstimates(markers);
+  const PlanarEstimate facility = CombinePlanarEstimates(facilities);
   FacilityResult fr = FacilityEntry(f);
   fr.found = true;
   fr.observations = static_cast<int>(sightings.size());
@@ -237,6 +215,27 @@ Result<Solution> SolveShadow(const Plant& plant, const Observations& observation
     shadow.facilities.push_back(*located);
   }
   return solution;
+}
+
+PlanarEstimate CombinePlanarEstimates(const std::vector<PlanarEstimate>& estimates) {
+  if (estimates.size() == 1) return estimates[0];
+  Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d weighted = Eigen::Vector3d::Zero();
+  const double yaw0 = estimates[0].yaw;
+  double z = 0.0;
+  for (const auto& e : estimates) {
+    const Eigen::Matrix3d w = e.covariance.inverse();
+    const Eigen::Vector3d v(e.position.x(), e.position.y(), yaw0 + WrapAngle(e.yaw - yaw0));
+    info += w;
+    weighted += w * v;
+    z += e.position.z() / static_cast<double>(estimates.size());
+  }
+  PlanarEstimate out;
+  out.covariance = info.inverse();
+  const Eigen::Vector3d mean = out.covariance * weighted;
+  out.position = {mean.x(), mean.y(), z};
+  out.yaw = WrapAngle(mean.z());
+  return out;
 }
 
 }  // namespace plantshadow

@@ -53,4 +53,9 @@ Result<Solution> SolveShadow(const Plant& plant, const Observations& observation
 // from angular_sigma and pixel_sigma, σ of its yaw from the corners).
 MarkSighting MarkSightingOf(const Observations& observations, const TagObservation& tag, double quad_edge);
 
+// Information-weighted mean of planar estimates of one mark or facility (yaw
+// unwrapped about the first; z the plain mean): how SolveShadow and the joint
+// solver combine several sightings.
+PlanarEstimate CombinePlanarEstimates(const std::vector<PlanarEstimate>& estimates);
+
 }  // namespace plantshadow
