@@ -16,6 +16,7 @@ plantshadow_benchmark(geometry_benchmark plantshadow_geometry plantshadow_survey
 plantshadow_benchmark(vision_benchmark plantshadow_vision)
 plantshadow_benchmark(sim_benchmark plantshadow_camera_sim plantshadow_scan plantshadow_vision)
 plantshadow_benchmark(scan_benchmark plantshadow_capture plantshadow_camera_sim plantshadow_survey)
+plantshadow_benchmark(hall_benchmark plantshadow_camera_sim plantshadow_scan plantshadow_survey plantshadow_vision)
 plantshadow_benchmark(drivers_benchmark plantshadow_camera_emulator plantshadow_camera_vapix plantshadow_camera_onvif
                       plantshadow_camera_sim)
 plantshadow_benchmark(export_benchmark plantshadow_export plantshadow_model)

@@ -29,7 +29,7 @@ std::string CaptureSummary(const Plant& plant, const CaptureResult& capture) {
       << ", method " << shadow.method << ")\n\n";
   out << "facility            x [m]     y [m]   yaw [deg]  sigma_xy [mm]  sigma_yaw [deg]";
   if (acc) out << "  error_xy [mm]  error_yaw [deg]";
-  out << "\n";
+  out << "  base [mm] measured (! = off plan)\n";
   for (const auto& f : shadow.facilities) {
     char line[256];
     if (!f.found) {
@@ -48,6 +48,11 @@ std::string CaptureSummary(const Plant& plant, const CaptureResult& capture) {
         std::snprintf(line, sizeof line, "  %13.1f  %15.2f", e.xy_error * 1e3, RadToDeg(e.yaw_error));
         out << line;
       }
+    }
+    if (f.height) {
+      std::snprintf(line, sizeof line, "  %6.0f ± %.0f%s", f.height->measured_base * 1e3, f.height->sigma * 1e3,
+                    f.height->off_plan ? " !" : "");
+      out << line;
     }
     out << "\n";
   }

@@ -202,7 +202,8 @@ int NextLayoutVersion(const std::string& previous_lif, const std::string& next_l
 
 std::string FacilitiesToCsv(const Shadow& shadow) {
   std::ostringstream out;
-  out << "id,name,kind,tag_id,found,x_m,y_m,z_m,yaw_deg,sigma_x_mm,sigma_y_mm,sigma_xy_mm,sigma_yaw_deg,observations\n";
+  out << "id,name,kind,tag_id,found,x_m,y_m,z_m,yaw_deg,sigma_x_mm,sigma_y_mm,sigma_xy_mm,sigma_yaw_deg,observations,"
+         "base_planned_mm,base_measured_mm,base_sigma_mm,height_off_plan\n";
   for (const FacilityResult& f : shadow.facilities) {
     out << CsvField(f.id) << ',' << CsvField(f.name) << ',' << CsvField(f.kind) << ',' << f.tag_id << ','
         << (f.found ? "true" : "false");
@@ -214,7 +215,14 @@ std::string FacilitiesToCsv(const Shadow& shadow) {
     } else {
       out << ",,,,,,,,";
     }
-    out << ',' << f.observations << "\n";
+    out << ',' << f.observations;
+    if (f.height) {
+      out << ',' << ShortestDecimal(1e3 * f.height->planned_base) << ',' << ShortestDecimal(1e3 * f.height->measured_base)
+          << ',' << ShortestDecimal(1e3 * f.height->sigma) << ',' << (f.height->off_plan ? "true" : "false");
+    } else {
+      out << ",,,,";
+    }
+    out << "\n";
   }
   return out.str();
 }

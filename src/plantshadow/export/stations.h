@@ -71,7 +71,7 @@ int NextLayoutVersion(const std::string& previous_lif, const std::string& next_l
 
 // facilities.csv: one row per facility of the shadow (found or not), RFC 4180
 // quoting, LF line ends (like every CSV plantshadow writes).
-//   id,name,kind,tag_id,found,x_m,y_m,z_m,yaw_deg,sigma_x_mm,sigma_y_mm,sigma_xy_mm,sigma_yaw_deg,observations
+//   id,name,kind,tag_id,found,x_m,y_m,z_m,yaw_deg,sigma_x_mm,sigma_y_mm,sigma_xy_mm,sigma_yaw_deg,observations,base_planned_mm,base_measured_mm,base_sigma_mm,height_off_plan
 // sigma_xy_mm = sqrt(sigma_x^2 + sigma_y^2), the radial position uncertainty.
 std::string FacilitiesToCsv(const Shadow& shadow);
 

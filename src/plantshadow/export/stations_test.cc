@@ -81,6 +81,11 @@ TEST(FacilitiesCsvTest, OneRowPerFacilityQuotedWhereNeeded) {
   ASSERT_NE(sigmas, std::string::npos) << lines[1];
   EXPECT_NEAR(std::stod(lines[1].substr(sigmas + 5)), std::sqrt(13.0), 1e-12) << lines[1];
   EXPECT_EQ(lines[3].rfind("F3,Box F3,,3,false,,,,,,,,,0", 0), 0u) << lines[3];
+  EXPECT_EQ(lines[1].substr(lines[1].size() - 4), ",,,,") << lines[1];  // height not measured
+  EXPECT_NE(lines[0].find(",observations,base_planned_mm,base_measured_mm,base_sigma_mm,height_off_plan"), std::string::npos);
+  shadow.facilities[0].height = FacilityHeight{0.0, 0.0075, 0.098, 0.008, true};
+  const std::string with_height = FacilitiesToCsv(shadow);
+  EXPECT_NE(with_height.find(",0,98,8,true\n"), std::string::npos) << with_height;
 }
 
 }  // namespace

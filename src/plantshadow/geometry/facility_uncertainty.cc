@@ -73,16 +73,20 @@ Result<PlanarEstimate> MarkerPoseWithCovariance(const CameraPoseWithCovariance& 
 
 Result<FacilityEstimate> FacilityPoseWithCovariance(const CameraPoseWithCovariance& camera, const MarkerSighting& sighting,
                                                     const MarkerMounting& mounting) {
+  auto marker = MarkerPoseWithCovariance(camera, sighting);
+  if (!marker.ok()) return marker.error();
+  return FacilityFromMarkerEstimate(*marker, mounting);
+}
+
+Result<FacilityEstimate> FacilityFromMarkerEstimate(const PlanarEstimate& marker, const MarkerMounting& mounting) {
   if (!mounting.facility_from_marker.position.allFinite() || !std::isfinite(mounting.facility_from_marker.yaw) ||
       !(mounting.sigma_position >= 0.0) || !(mounting.sigma_yaw >= 0.0) || !std::isfinite(mounting.sigma_position) ||
       !std::isfinite(mounting.sigma_yaw)) {
     return MakeError(ErrorCode::kInvalidArgument,
                      "marker mounting: facility_from_marker must be finite and its sigmas finite and >= 0");
   }
-  auto marker = MarkerPoseWithCovariance(camera, sighting);
-  if (!marker.ok()) return marker.error();
   FacilityEstimate out;
-  out.marker = *marker;
+  out.marker = marker;
   const PlanarPose plant_from_marker{out.marker.position, out.marker.yaw};
   const PlanarPose plant_from_facility = plant_from_marker * Inverse(mounting.facility_from_marker);
   out.facility.position = plant_from_facility.position;

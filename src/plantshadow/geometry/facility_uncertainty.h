@@ -56,6 +56,7 @@ struct PlanarEstimate {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // z = the given height
   double yaw = 0.0;
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // (x, y, yaw)
+  double sigma_z = 0.0;  // σ of position.z where it was measured (geometry/ranged_mark.h), else 0
   double SigmaX() const;
   double SigmaY() const;
   double SigmaYaw() const;
@@ -72,5 +73,8 @@ struct FacilityEstimate {
 
 Result<FacilityEstimate> FacilityPoseWithCovariance(const CameraPoseWithCovariance& camera,
                                                     const MarkerSighting& sighting, const MarkerMounting& mounting);
+// The mounting step alone (Eq. 20-22 with the mounting σ), from a marker estimate
+// made any way (geometry/ranged_mark.h): the second half of the function above.
+Result<FacilityEstimate> FacilityFromMarkerEstimate(const PlanarEstimate& marker, const MarkerMounting& mounting);
 
 }  // namespace plantshadow

@@ -27,6 +27,34 @@ PlanarPose ReadPose(JsonReader& r, const json& obj, const std::string& path, con
   return p;
 }
 
+// "height": null, or the measured base height in millimetres.
+json HeightToJson(const FacilityHeight& h) {
+  return {{"planned_base_mm", h.planned_base * 1e3},
+          {"planned_sigma_mm", h.planned_sigma * 1e3},
+          {"measured_base_mm", h.measured_base * 1e3},
+          {"sigma_mm", h.sigma * 1e3},
+          {"off_plan", h.off_plan}};
+}
+
+// Optional for layouts written before heights were measured.
+std::optional<FacilityHeight> ReadHeight(JsonReader& r, const json& jf, const std::string& path) {
+  const auto it = jf.find("height");
+  if (it == jf.end() || it->is_null()) return std::nullopt;
+  const std::string sub = path + ".height";
+  if (!it->is_object()) {
+    r.Fail(sub, "expected null or an object");
+    return std::nullopt;
+  }
+  r.OnlyKeys(*it, sub, {"planned_base_mm", "planned_sigma_mm", "measured_base_mm", "sigma_mm", "off_plan"});
+  FacilityHeight h;
+  h.planned_base = r.NumberIn(*it, sub, "planned_base_mm", -1e5, 1e5, "mm") * 1e-3;
+  h.planned_sigma = r.NumberIn(*it, sub, "planned_sigma_mm", 0.0, 1e5, "mm") * 1e-3;
+  h.measured_base = r.NumberIn(*it, sub, "measured_base_mm", -1e5, 1e5, "mm") * 1e-3;
+  h.sigma = r.NumberIn(*it, sub, "sigma_mm", 0.0, 1e5, "mm") * 1e-3;
+  h.off_plan = r.Bool(*it, sub, "off_plan");
+  return h;
+}
+
 }  // namespace
 
 double FacilityResult::SigmaX() const { return std::sqrt(covariance(0, 0)); }
@@ -81,6 +109,7 @@ std::string ShadowToJson(const Shadow& s) {
               {"yaw_deg", RadToDeg(f.SigmaYaw())}}},
             {"covariance_x_y_yaw", MatrixToJson(f.covariance)}};
     if (!f.cameras.empty()) jf["cameras"] = f.cameras;
+    jf["height"] = f.height ? HeightToJson(*f.height) : json(nullptr);
     facilities.push_back(jf);
   }
   j["facilities"] = facilities;
@@ -145,6 +174,7 @@ Result<Shadow> ShadowFromJson(const std::string& text, const std::string& source
           }
         }
       }
+      f.height = ReadHeight(r, jf, path);
       s.facilities.push_back(f);
     }
   }

@@ -8,6 +8,7 @@
 // Poses are the plant frame P (z up, floor z = 0; docs/frames.md).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,15 @@
 #include "plantshadow/geometry/rigid3.h"
 
 namespace plantshadow {
+
+// A facility's base height as measured (survey/mark_height.h), beside the plan's.
+struct FacilityHeight {
+  double planned_base = 0.0;   // metres, plant z of the base: the floor's planned height + base_height
+  double planned_sigma = 0.0;  // of planned_base (floor tolerance or survey, mounting)
+  double measured_base = 0.0;  // metres: from the tag's range alone
+  double sigma = 0.0;          // of measured_base
+  bool off_plan = false;       // |measured - planned| > 3 sqrt(sigma² + planned_sigma²)
+};
 
 struct FacilityResult {
   std::string id;
@@ -34,6 +44,8 @@ struct FacilityResult {
   // A joint solve of several cameras (survey/joint_solver.h): the ids of the
   // cameras that measured its mark; empty for a one-camera shadow.
   std::vector<std::string> cameras;
+  // Measured when the tag's range was usable; absent when the height was assumed.
+  std::optional<FacilityHeight> height;
 
   double SigmaX() const;
   double SigmaY() const;

@@ -1,5 +1,7 @@
 #include "plantshadow/model/truth_shadow.h"
 
+#include "plantshadow/plant/hall_truth.h"
+
 namespace plantshadow {
 
 FacilityResult FacilityEntry(const Facility& facility) {
@@ -24,14 +26,15 @@ Result<Shadow> ShadowFromTruth(const Plant& plant, const TruthShadowOptions& opt
   s.method = options.method;
   s.strategy = options.strategy;
   s.plant_from_camera = plant.simulation->plant_from_camera;
+  const HallTruth hall(plant);
   for (const Facility& f : plant.facilities) {
-    const auto truth = plant.simulation->plant_from_facility.find(f.id);
-    if (truth == plant.simulation->plant_from_facility.end())
+    const std::optional<PlanarPose> truth = hall.PlantFromFacility(f.id);
+    if (!truth)
       return MakeError(ErrorCode::kNotFound,
                        plant.source_path + ": simulation: no true pose of facility " + f.id);
     FacilityResult r = FacilityEntry(f);
     r.found = true;
-    r.plant_from_facility = truth->second;
+    r.plant_from_facility = *truth;  // z on the simulated floor
     r.plant_from_marker = r.plant_from_facility * f.facility_from_marker;
     r.covariance = options.covariance;
     r.observations = 1;

@@ -1,6 +1,8 @@
 plantshadow_library(plant
-  SOURCES cameras.cc line_of_sight.cc plant.cc plant_file.cc scenarios.cc scene_check.cc
-  TESTS cameras_test.cc line_of_sight_test.cc plant_file_test.cc plant_test.cc scenarios_test.cc scene_check_test.cc
+  SOURCES cameras.cc floor.cc floor_file.cc hall_truth.cc line_of_sight.cc plant.cc plant_file.cc scenarios.cc
+          scene_check.cc
+  TESTS cameras_test.cc floor_test.cc hall_truth_test.cc line_of_sight_test.cc plant_file_test.cc plant_test.cc
+        scenarios_test.cc scene_check_test.cc
   PUBLIC plantshadow_core plantshadow_geometry
   PRIVATE yaml-cpp)
 

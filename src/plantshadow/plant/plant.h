@@ -16,6 +16,7 @@
 
 #include "plantshadow/geometry/planar_pose.h"
 #include "plantshadow/geometry/rigid3.h"
+#include "plantshadow/plant/floor.h"
 
 namespace plantshadow {
 
@@ -29,6 +30,9 @@ struct MarkerSpec {
   std::string family = "tagStandard52h13";
   double size = 0.1;  // metres, along `edge`
   TagSizeEdge edge = TagSizeEdge::kOuter;
+  // σ of one tag's print scale about the batch's (relative; 0.0005 = 0.05 %). The
+  // batch's own scale error is calibrated in each capture from the landmarks.
+  double print_scale_sigma = 0.0005;
   // The detected quad's edge length in metres (the geometry needs this one).
   double QuadEdge() const;
 };
@@ -75,6 +79,12 @@ struct Facility {
   std::vector<Station> stations;
   // The planned (or last known) pose, used to aim and as a prior; optional.
   std::optional<PlanarPose> expected_plant_from_facility;
+  // The planned height of the facility's base above the floor (a plinth, a pallet), metres.
+  double base_height = 0.0;
+  // How well the mark sits where `marker` says: σ per axis (x, y, z) and of its yaw.
+  double mounting_sigma_position = 0.002;      // metres
+  double mounting_sigma_yaw = 0.0034906585;    // radians (0.2 deg)
+  bool mounting_sigma_given = false;           // the file states it (written back only then)
 };
 
 // The building: a rectangular hall [0, length] x [0, width] x [0, height] plus columns.
@@ -147,8 +157,21 @@ struct ImagingModel {
   int jpeg_quality = 85;
 };
 
+// How the tags were really printed: the batch's scale error and each tag's own.
+struct PrintScaleTruth {
+  double batch = 0.0;          // relative, e.g. 0.003 = +0.3 %
+  double per_tag_sigma = 0.0;  // relative σ of each tag about the batch
+  bool Any() const { return batch != 0.0 || per_tag_sigma != 0.0; }
+};
+
 struct SimulationSpec {
   unsigned seed = 1;
+  // The real hall (plant/hall_truth.h): the floor under the facilities (a
+  // facility's true z is its stated z, its base above the floor, plus the floor's
+  // height at its origin), marks not quite level, tags not printed to scale.
+  FloorTruthSpec floor;
+  std::map<std::string, Eigen::Vector2d> marker_tilt;  // (roll, pitch) of a facility's mark, radians
+  PrintScaleTruth print_scale;
   Rigid3d plant_from_camera;                                   // the true camera pose
   // A plant with a `cameras:` list: the true pose of every camera, by id
   // (`simulation.cameras`); plant_from_camera is then the first camera's.
@@ -171,6 +194,8 @@ struct Plant {
   std::vector<Facility> facilities;
   AmrSpec amr;              // the defaults above when the file has no `amr:`
   bool amr_given = false;   // the file has an `amr:` section (written back only then)
+  FloorKnowledge floor;     // what the user knows about the floor (`floor:`; default DIN 18202 row 3)
+  bool floor_given = false;  // the file has a `floor:` section (written back only then)
   std::optional<SimulationSpec> simulation;
 
   const Facility* FindFacility(const std::string& id) const;

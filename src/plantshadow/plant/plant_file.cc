@@ -14,6 +14,7 @@
 #include "plantshadow/core/yaml_reader.h"
 #include "plantshadow/core/units.h"
 #include "plantshadow/plant/cameras_yaml.h"
+#include "plantshadow/plant/floor_file.h"
 
 namespace plantshadow {
 namespace {
@@ -83,6 +84,7 @@ void ReadMarkers(const Parser& p, MapReader& root, Plant& plant) {
   plant.markers.size = m.Length("size", std::nullopt, true, true);
   plant.markers.edge = m.Choice("edge", std::nullopt, {"outer", "border"}) == "outer" ? TagSizeEdge::kOuter
                                                                                        : TagSizeEdge::kBorder;
+  internal::ReadMarkerPrintScale(m, plant.markers);
   m.Finish();
 }
 
@@ -222,6 +224,7 @@ void ReadFacilities(const Parser& p, MapReader& root, Plant& plant, TagRegistry&
     });
     if (m.Has("expected_pose"))
       f.expected_plant_from_facility = ReadPlanarPose(p, m.Value("expected_pose"), m.KeyMark("expected_pose"), m.Sub("expected_pose"), true);
+    internal::ReadFacilityHeightAndMounting(p, m, f);
     m.Finish();
     plant.facilities.push_back(f);
   });
@@ -319,6 +322,7 @@ void ReadSimulation(const Parser& p, MapReader& root, Plant& plant) {
     MapReader k(p, m.Value("imaging"), m.KeyMark("imaging"), m.Sub("imaging"));
     ReadImaging(k, sim.imaging);
   }
+  internal::ReadSimulationRealHall(p, m, plant, sim);
   m.Finish();
   plant.simulation = sim;
 }
@@ -331,6 +335,8 @@ Plant ParseRoot(const Parser& p, const YAML::Node& doc) {
   plant.name = root.Text("name", std::nullopt, true);
   ReadHall(p, root, plant);
   camera_yaml::ReadCameraSections(p, root, plant);
+  internal::ReadFloorSection(p, root, plant);
+  ReadCamera(p, root, plant);
   ReadMarkers(p, root, plant);
   TagRegistry tags(*TagFamilyCodeCount(plant.markers.family));
   ReadLandmarks(p, root, plant, tags);
@@ -498,6 +504,7 @@ void EmitCameraAndMarkers(YAML::Emitter& out, const Plant& plant) {
   EmitKeyValue(out, "family", plant.markers.family);
   EmitKeyValue(out, "size", Num(plant.markers.size));
   EmitKeyValue(out, "edge", plant.markers.edge == TagSizeEdge::kOuter ? "outer" : "border");
+  internal::EmitMarkerPrintScale(out, plant.markers);
   out << YAML::EndMap;
 }
 
@@ -557,6 +564,7 @@ void EmitFacility(YAML::Emitter& out, const Facility& f) {
     out << YAML::Key << "expected_pose" << YAML::Value;
     EmitPlanarPose(out, *f.expected_plant_from_facility);
   }
+  internal::EmitFacilityHeightAndMounting(out, f);
   out << YAML::EndMap;
 }
 
@@ -637,6 +645,7 @@ std::string ToPlantYaml(const Plant& plant) {
   out << YAML::BeginMap;
   EmitKeyValue(out, "name", plant.name);
   EmitHall(out, plant);
+  internal::EmitFloorSection(out, plant);
   EmitCameraAndMarkers(out, plant);
   EmitLandmarks(out, plant);
   out << YAML::Key << "facilities" << YAML::Value << YAML::BeginSeq;
@@ -646,6 +655,7 @@ std::string ToPlantYaml(const Plant& plant) {
   if (plant.simulation) {
     out << YAML::Key << "simulation" << YAML::Value << YAML::BeginMap;
     EmitSimulationTruth(out, plant, *plant.simulation);
+    internal::EmitSimulationRealHall(out, *plant.simulation);
     EmitSimulationModels(out, *plant.simulation);
     out << YAML::EndMap;
   }

@@ -16,9 +16,10 @@ std::string Point(const Eigen::Vector3d& p) {
   return os.str();
 }
 
-bool InsideHall(const Hall& hall, const Eigen::Vector3d& p) {
+// `below`: how far under z = 0 the point may lie (a floor below its nominal level).
+bool InsideHall(const Hall& hall, const Eigen::Vector3d& p, double below = 0.0) {
   return p.x() >= -kTolerance && p.x() <= hall.length + kTolerance && p.y() >= -kTolerance &&
-         p.y() <= hall.width + kTolerance && p.z() >= -kTolerance && p.z() <= hall.height + kTolerance;
+         p.y() <= hall.width + kTolerance && p.z() >= -kTolerance - below && p.z() <= hall.height + kTolerance;
 }
 
 bool InsideColumn(const Column& c, const Hall& hall, const Eigen::Vector3d& p, double margin) {
@@ -171,9 +172,11 @@ Status ValidateScene(const Plant& plant) {
                                   std::to_string(f.shape.origin.z() + f.shape.size.z()) + " m)");
     const auto pose = SceneFacilityPose(plant, f);
     if (!pose) continue;
-    if (!InsideHall(hall, pose->position)) return check.Fail(name, "the facility origin " + Point(pose->position) + " is " + hall_words);
+    // The floor may lie below z = 0 within its tolerance (plant/floor.h).
+    const double below = plant.floor.DepthAllowance();
+    if (!InsideHall(hall, pose->position, below)) return check.Fail(name, "the facility origin " + Point(pose->position) + " is " + hall_words);
     const Eigen::Vector3d marker = *pose * marker_in_facility;
-    if (!InsideHall(hall, marker)) return check.Fail(name, "the measure mark " + Point(marker) + " is " + hall_words);
+    if (!InsideHall(hall, marker, below)) return check.Fail(name, "the measure mark " + Point(marker) + " is " + hall_words);
     if (auto obstacle = check.Obstacle(marker, &f))
       return check.Fail(name, "the measure mark " + Point(marker) + " is inside " + *obstacle);
     const bool below_one = cameras.empty() || std::any_of(cameras.begin(), cameras.end(), [&](const SceneCamera& c) {

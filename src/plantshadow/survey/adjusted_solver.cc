@@ -1,6 +1,8 @@
 #include "plantshadow/survey/adjusted_solver.h"
 
+#include "plantshadow/core/units.h"
 #include "plantshadow/geometry/flat_marker_yaw.h"
+#include "plantshadow/geometry/ranged_mark.h"
 #include "plantshadow/geometry/tag_yaw.h"
 
 namespace plantshadow {
@@ -30,8 +32,39 @@ Result<double> AdjustedMarkerYaw(const Rigid3d& plant_from_camera, const MarkSig
   return YawOf(r_pc * sighting.camera_from_view * yaw->view.view_from_marker.RotationMatrix());
 }
 
+namespace {
+
+// The mark from its range and the plan's height (geometry/ranged_mark.h), then its
+// yaw at the height found, then the facility.
+Result<FacilityEstimate> LocateRangedFacility(const CameraPoseWithCovariance& camera, const MarkSighting& sighting,
+                                              const MarkerMounting& mounting, const std::string& what) {
+  const MarkHeight& h = *sighting.height;
+  RangedMarkInput in;
+  in.bearing_in_camera = sighting.bearing_in_camera;
+  in.sigma_pan = sighting.sigma_pan;
+  in.sigma_tilt = sighting.sigma_tilt;
+  in.range = h.range;
+  in.sigma_range = h.sigma_range;
+  in.prior_height = h.planned;
+  in.sigma_prior_height = h.sigma_planned;
+  in.sigma_marker_yaw = sighting.sigma_marker_yaw;
+  auto mark = MarkFromRangeAndPrior(camera, in);
+  if (!mark.ok()) return mark.error().WithContext(what);
+  auto yaw = AdjustedMarkerYaw(camera.plant_from_camera, sighting, mark->planar.position.z());
+  if (!yaw.ok()) return yaw.error().WithContext(what + ": marker yaw");
+  PlanarEstimate marker = mark->planar;
+  marker.yaw = WrapAngle(*yaw);
+  marker.sigma_z = mark->SigmaZ();
+  auto out = FacilityFromMarkerEstimate(marker, mounting);
+  if (out.ok()) out->facility.sigma_z = marker.sigma_z;
+  return out;
+}
+
+}  // namespace
+
 Result<FacilityEstimate> LocateFacilityAdjusted(const CameraPoseWithCovariance& camera, const MarkSighting& sighting,
                                                 const MarkerMounting& mounting, const std::string& what) {
+  if (sighting.height) return LocateRangedFacility(camera, sighting, mounting, what);
   const double height = mounting.facility_from_marker.position.z();
   auto yaw = AdjustedMarkerYaw(camera.plant_from_camera, sighting, height);
   if (!yaw.ok()) return yaw.error().WithContext(what + ": marker yaw");

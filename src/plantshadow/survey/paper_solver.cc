@@ -52,7 +52,8 @@ Result<CameraSolution> PaperSolver::SolveCamera(const std::vector<LandmarkObserv
 Result<FacilityEstimate> PaperSolver::LocateFacility(const MarkSighting& sighting, const MarkerMounting& mounting,
                                                      const std::string& what) const {
   PS_CHECK(paper_.has_value(), "PaperSolver::LocateFacility before a successful SolveCamera");
-  const double height = mounting.facility_from_marker.position.z();
+  // The paper assumes the planned height (it measures none).
+  const double height = sighting.height ? sighting.height->planned : mounting.facility_from_marker.position.z();
   auto marker = PaperMarkerPose(*paper_, sighting, height, what);
   if (!marker.ok()) return marker.error();
   // The covariance propagated at the paper's values (the paper gives none).

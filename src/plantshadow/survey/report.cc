@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "plantshadow/core/units.h"
+#include "plantshadow/plant/hall_truth.h"
 
 namespace plantshadow {
 
@@ -89,7 +90,23 @@ json CameraJson(const Plant& plant, const Observations& obs, const Shadow& shado
   return camera;
 }
 
-json FacilitiesJson(const Shadow& shadow, const std::optional<Accuracy>& acc) {
+// The measured base height beside the plan's (and the truth's, in a simulation).
+json HeightJson(const FacilityResult& f, const std::optional<HallTruth>& truth) {
+  if (!f.height) return nullptr;
+  const FacilityHeight& h = *f.height;
+  json j{{"planned_base_mm", h.planned_base * 1e3},
+         {"planned_sigma_mm", h.planned_sigma * 1e3},
+         {"measured_base_mm", h.measured_base * 1e3},
+         {"sigma_mm", h.sigma * 1e3},
+         {"off_plan", h.off_plan}};
+  if (truth)
+    if (auto pose = truth->PlantFromFacility(f.id)) j["true_base_mm"] = pose->position.z() * 1e3;
+  return j;
+}
+
+json FacilitiesJson(const Plant& plant, const Shadow& shadow, const std::optional<Accuracy>& acc) {
+  std::optional<HallTruth> truth;
+  if (acc && plant.simulation) truth.emplace(plant);
   json facilities = json::array();
   for (const auto& f : shadow.facilities) {
     json jf{{"id", f.id}, {"name", f.name}, {"tag_id", f.tag_id}, {"found", f.found}};
@@ -103,6 +120,7 @@ json FacilitiesJson(const Shadow& shadow, const std::optional<Accuracy>& acc) {
       jf["sigma_xy_mm"] = f.SigmaXy() * 1e3;
       jf["sigma_yaw_deg"] = RadToDeg(f.SigmaYaw());
       jf["observations"] = f.observations;
+      jf["height"] = HeightJson(f, truth);
       if (acc) {
         for (const auto& e : acc->facilities) {
           if (e.id != f.id) continue;
@@ -143,7 +161,11 @@ std::string ReportJson(const Plant& plant, const Observations& obs, const Shadow
   j["camera"] = CameraJson(plant, obs, shadow);
   const std::optional<Accuracy> acc =
       obs.clock == "virtual" ? CompareWithTruth(shadow, plant.simulation) : std::nullopt;
-  j["facilities"] = FacilitiesJson(shadow, acc);
+  j["facilities"] = FacilitiesJson(plant, shadow, acc);
+  json off_plan = json::array();
+  for (const auto& f : shadow.facilities)
+    if (f.height && f.height->off_plan) off_plan.push_back(f.id);
+  j["heights_off_plan"] = off_plan;
   if (acc) j["accuracy"] = AccuracyJson(*acc);
 
   // Found: the plant's tags with a fine observation (a tag the plant does not

@@ -2,7 +2,11 @@
 //
 // report.json (docs/observations.md lists every key):
 //   camera:     pose (x y z, roll pitch yaw in degrees), σ, landmark residuals, rejected landmarks
-//   facilities: per facility the pose, σ_x σ_y σ_yaw, and with a truth error_xy_mm, error_yaw_deg
+//   facilities: per facility the pose, σ_x σ_y σ_yaw, its base height (null when not
+//               measured; else planned_base_mm, planned_sigma_mm, measured_base_mm,
+//               sigma_mm, off_plan, and with a truth true_base_mm), and with a truth
+//               error_xy_mm, error_yaw_deg
+//   heights_off_plan: ids of the facilities more than 3 σ off their planned height
 //   accuracy:   with a truth: max_xy_error_mm, rms_xy_error_mm, max_abs_yaw_error_deg, rms_yaw_error_deg
 //   timing:     rough_scan_s, fine_scan_s, fine_scan_per_marker_s, total_s, clock (virtual | wall)
 //   markers:    expected, found, missing (ids), unknown (ids)

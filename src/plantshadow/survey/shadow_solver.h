@@ -22,6 +22,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,16 @@ struct CameraSolution {
   std::string report;                       // the resection's brief report
 };
 
+// What the chain knows of a mark's height (survey/mark_height.h): the plan's
+// height with its σ (the floor, the base, the mounting) and, when measured, the
+// range along the ray.
+struct MarkHeight {
+  double planned = 0.0;                  // z_p, plant metres
+  std::optional<double> sigma_planned;   // nullopt: not used (the range alone)
+  std::optional<double> range;           // metres
+  double sigma_range = 0.0;
+};
+
 // One fine sighting of a facility's measure mark.
 struct MarkSighting {
   Eigen::Vector3d bearing_in_camera = Eigen::Vector3d::UnitZ();  // of the tag centre, unit
@@ -59,6 +70,9 @@ struct MarkSighting {
   Eigen::Matrix3d camera_from_view = Eigen::Matrix3d::Identity();  // the true view rotation
   double quad_edge = 0.0;         // the tag's quad edge, metres
   double sigma_marker_yaw = 0.0;  // σ of the yaw measurement from the corners, radians
+  // Absent: the mark lies at the mounting's z (facility_from_marker.position.z()),
+  // exactly (the chain as it was before heights were measured).
+  std::optional<MarkHeight> height;
 };
 
 // The sighting as geometry/facility_uncertainty.h takes it, with the marker's

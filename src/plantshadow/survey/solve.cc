@@ -3,11 +3,14 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <optional>
+#include <utility>
 #include <sstream>
 
 #include "plantshadow/core/units.h"
 #include "plantshadow/model/truth_shadow.h"
 #include "plantshadow/model/view_geometry.h"
+#include "plantshadow/survey/mark_height.h"
 
 namespace plantshadow {
 namespace {
@@ -124,18 +127,110 @@ void RecordCamera(const Plant& plant, const SightingsByTag& by_tag, const Camera
   }
 }
 
+// What SolveFacility needs besides the facility and its sightings.
+struct FacilityContext {
+  const Plant& plant;
+  const Observations& observations;
+  const ShadowSolver& solver;
+  const CameraPoseWithCovariance& camera;
+  const SolveOptions& options;
+  const PrintScaleCalibration& print_scale;
+  bool measure = false;  // the adjusted chain with HeightMode::kMeasured
+};
+
+// The plan's height of the mark seen along `bearing`: the floor's (plant/floor.h)
+// where the ray meets the mark's nominal height, the base, the mounting; its σ.
+std::pair<double, double> PlannedMarkHeight(const FacilityContext& c, const Facility& f,
+                                            const Eigen::Vector3d& bearing) {
+  const double above_floor = f.base_height + f.facility_from_marker.position.z();
+  const Rigid3d& pose = c.camera.plant_from_camera;
+  const Eigen::Vector3d w = pose.RotationMatrix() * bearing;
+  Eigen::Vector2d xy = pose.translation.head<2>();
+  if (std::abs(w.z()) > 1e-9) xy += ((above_floor - pose.translation.z()) / w.z()) * w.head<2>();
+  const FloorHeightPrior floor = c.plant.floor.PriorAt(xy.x(), xy.y());
+  return {floor.height + above_floor, std::hypot(floor.sigma, f.mounting_sigma_position)};
+}
+
+// The measured range of one sighting's quad, or nullopt (with a message) when the quad is not square.
+std::optional<MarkRange> SightingRange(const FacilityContext& c, const Facility& f, const TagObservation& t,
+                                       std::vector<std::string>* messages) {
+  auto quad = TagRangeOf(c.observations, t, c.camera.plant_from_camera.RotationMatrix(), Eigen::Vector3d::UnitZ(),
+                         c.plant.markers.QuadEdge(), c.options.min_corner_sigma_px);
+  if (!quad.ok() || !QuadIsSquare(*quad)) {
+    messages->push_back("facility " + f.id + ": the quad of tag " + std::to_string(f.tag_id) +
+                        " is not square (a corner off or the tag partly hidden); its height is the plan's");
+    return std::nullopt;
+  }
+  return ScaledRange(*quad, c.print_scale, c.plant.markers.print_scale_sigma);
+}
+
+// The heights of every sighting; the facility's measured base height against the plan.
+std::optional<FacilityHeight> MeasureHeights(const FacilityContext& c, const Facility& f,
+                                             std::vector<MarkSighting>* sightings, std::vector<std::string>* messages) {
+  double info = 0.0, sum = 0.0, planned = 0.0, planned_sigma = 0.0;
+  for (MarkSighting& m : *sightings) {
+    if (!m.height->range) continue;
+    RangedMarkInput in;
+    in.bearing_in_camera = m.bearing_in_camera;
+    in.sigma_pan = m.sigma_pan;
+    in.sigma_tilt = m.sigma_tilt;
+    in.range = m.height->range;
+    in.sigma_range = m.height->sigma_range;
+    auto alone = MarkFromRangeAndPrior(c.camera, in);
+    if (!alone.ok()) {
+      m.height->range.reset();
+      continue;
+    }
+    const double var = std::max(alone->covariance_xyz(2, 2), 1e-12);
+    info += 1.0 / var;
+    sum += alone->planar.position.z() / var;
+    planned = m.height->planned;
+    planned_sigma = *m.height->sigma_planned;
+  }
+  if (info == 0.0) return std::nullopt;
+  const HeightCheck check = CheckHeight(sum / info, std::sqrt(1.0 / info), planned, planned_sigma);
+  FacilityHeight h;
+  const double mount = f.facility_from_marker.position.z();
+  h.planned_base = planned - mount;
+  h.planned_sigma = planned_sigma;
+  h.measured_base = sum / info - mount;
+  h.sigma = std::sqrt(1.0 / info);
+  h.off_plan = check.off_plan;
+  if (check.off_plan) {
+    // A plinth, a pallet, a mark on the wrong surface: the plan's height would pull the mark wrong.
+    messages->push_back(HeightMessage(f.id, check) + "; its position uses the measured height");
+    for (MarkSighting& m : *sightings)
+      if (m.height->range) m.height->sigma_planned.reset();
+  }
+  return h;
+}
+
 // One facility from all sightings of its mark, combined by their information.
-Result<FacilityResult> SolveFacility(const Facility& f, const std::vector<Sighting>& sightings,
-                                      const ShadowSolver& solver, const Observations& observations,
-                                      const SolveOptions& options, double quad_edge) {
+Result<FacilityResult> SolveFacility(const FacilityContext& c, const Facility& f, const std::vector<Sighting>& sightings,
+                                     std::vector<std::string>* messages) {
   MarkerMounting mounting;
   mounting.facility_from_marker = f.facility_from_marker;
-  mounting.sigma_position = options.mounting_sigma_position;
-  mounting.sigma_yaw = options.mounting_sigma_yaw;
+  mounting.sigma_position = f.mounting_sigma_position;
+  mounting.sigma_yaw = f.mounting_sigma_yaw;
+  std::vector<MarkSighting> marks;
+  for (const Sighting& s : sightings) {
+    MarkSighting m = MarkSightingOf(c.observations, *s.obs, c.plant.markers.QuadEdge());
+    const auto [planned, sigma] = PlannedMarkHeight(c, f, m.bearing_in_camera);
+    m.height = MarkHeight{planned, c.measure ? sigma : 0.0, std::nullopt, 0.0};
+    if (c.measure) {
+      if (auto range = SightingRange(c, f, *s.obs, messages)) {
+        m.height->range = range->range;
+        m.height->sigma_range = range->sigma;
+      }
+    }
+    marks.push_back(m);
+  }
+  std::optional<FacilityHeight> height;
+  if (c.measure) height = MeasureHeights(c, f, &marks, messages);
   std::vector<PlanarEstimate> markers;
   std::vector<PlanarEstimate> facilities;
-  for (const Sighting& s : sightings) {
-    auto est = solver.LocateFacility(MarkSightingOf(observations, *s.obs, quad_edge), mounting, f.id);
+  for (const MarkSighting& m : marks) {
+    auto est = c.solver.LocateFacility(m, mounting, f.id);
     if (!est.ok()) return est.error().WithContext("facility " + f.id + " tag " + std::to_string(f.tag_id));
     markers.push_back(est->marker);
     facilities.push_back(est->facility);
@@ -148,7 +243,30 @@ Result<FacilityResult> SolveFacility(const Facility& f, const std::vector<Sighti
   fr.plant_from_marker = {marker.position, marker.yaw};
   fr.plant_from_facility = {facility.position, facility.yaw};
   fr.covariance = facility.covariance;
+  fr.height = height;
   return fr;
+}
+
+// The batch's print scale from the landmarks' quads at the solved camera.
+PrintScaleCalibration PrintScaleFromLandmarks(const Plant& plant, const SightingsByTag& by_tag,
+                                              const Observations& observations, const CameraSolution& camera,
+                                              const SolveOptions& options) {
+  std::vector<LandmarkRange> ranges;
+  const Rigid3d& pose = camera.camera.plant_from_camera;
+  for (const Landmark& l : plant.landmarks) {
+    auto it = by_tag.find(l.tag_id);
+    if (it == by_tag.end()) continue;
+    bool rejected = false;
+    for (const LandmarkResidual& r : camera.residuals) rejected = rejected || (r.tag_id == l.tag_id && r.rejected());
+    if (rejected) continue;
+    for (const Sighting& s : it->second) {
+      auto quad = TagRangeOf(observations, *s.obs, pose.RotationMatrix(), l.plant_from_tag_rotation.col(2),
+                             plant.markers.QuadEdge(), options.min_corner_sigma_px);
+      if (!quad.ok()) continue;
+      ranges.push_back({l.id, *quad, (l.position - pose.translation).norm(), l.survey_sigma});
+    }
+  }
+  return CalibratePrintScale(ranges, plant.markers.print_scale_sigma);
 }
 
 FacilityResult NotSeen(const Facility& f, std::vector<std::string>* messages) {
@@ -175,9 +293,11 @@ MarkSighting MarkSightingOf(const Observations& observations, const TagObservati
   return m;
 }
 
+const char* ToString(HeightMode mode) { return mode == HeightMode::kMeasured ? "measured" : "assumed"; }
+
 Status SolveOptions::Check() const {
-  if (!(mounting_sigma_position >= 0.0) || !(mounting_sigma_yaw >= 0.0))
-    return MakeError(ErrorCode::kInvalidArgument, "solve: mounting sigmas must be >= 0");
+  if (!(min_corner_sigma_px >= 0.0) || !std::isfinite(min_corner_sigma_px))
+    return MakeError(ErrorCode::kInvalidArgument, "solve: min_corner_sigma_px must be finite and >= 0");
   return resection.Check();
 }
 
@@ -203,14 +323,20 @@ Result<Solution> SolveShadow(const Plant& plant, const Observations& observation
   shadow.camera_seconds = observations.TotalSeconds();
   RecordCamera(plant, *by_tag, *camera, not_seen, &solution);
 
-  const double quad_edge = plant.markers.QuadEdge();
+  const bool measure = options.height == HeightMode::kMeasured && options.method == SolveMethod::kAdjusted;
+  PrintScaleCalibration print_scale;
+  if (measure) {
+    print_scale = PrintScaleFromLandmarks(plant, *by_tag, observations, *camera, options);
+    for (const auto& m : print_scale.messages) solution.messages.push_back(m);
+  }
+  const FacilityContext context{plant, observations, *solver, camera->camera, options, print_scale, measure};
   for (const Facility& f : plant.facilities) {
     auto it = by_tag->find(f.tag_id);
     if (it == by_tag->end()) {
       shadow.facilities.push_back(NotSeen(f, &solution.messages));
       continue;
     }
-    auto located = SolveFacility(f, it->second, *solver, observations, options, quad_edge);
+    auto located = SolveFacility(context, f, it->second, &solution.messages);
     if (!located.ok()) return located.error();
     shadow.facilities.push_back(*located);
   }

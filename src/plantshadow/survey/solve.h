@@ -8,10 +8,22 @@
 // with the solver of `options.method` (shadow_solver.h): AdjustedSolver
 // (adjusted_solver.h) or PaperSolver (paper_solver.h), each a chain of its own.
 //
+// Heights (HeightMode::kMeasured, the adjusted chain): the plan puts a mark at
+//   z_p = floor(x, y) + base_height + marker.z   ± sqrt(σ_floor² + σ_mount²)
+// (plant/floor.h: the floor's tolerance or its surveyed heights); the tag's
+// quad gives its range, divided by the batch's print scale calibrated from the
+// landmarks' quads (survey/mark_height.h); the mark is the least-squares point
+// of both along its ray (geometry/ranged_mark.h), and σ_xy carries the height's
+// uncertainty. The range alone gives the facility's measured base height; one
+// more than 3 σ off the plan is reported (a message and FacilityResult::height)
+// and placed by its range alone. A quad that is not square falls back to the
+// plan's height with its σ, and says so.
+//
 // Every facility carries the (x, y, yaw) covariance propagated from the camera
-// covariance, the bearing's angular σ, the homography's yaw σ and the marker
-// mounting σ (geometry/facility_uncertainty.h); where the paper method's σ comes
-// from is in paper_solver.h. Every landmark is listed: seen ones with their
+// covariance, the bearing's angular σ, the homography's yaw σ, the height and
+// the marker mounting σ (per facility in the plant file; geometry/
+// facility_uncertainty.h); where the paper method's σ comes from is in
+// paper_solver.h. Every landmark is listed: seen ones with their
 // residual and, when the resection rejected one, the reason; unseen ones as such.
 //
 // Errors: fewer than 3 landmarks seen (the message names the ones not seen),
@@ -32,10 +44,18 @@
 
 namespace plantshadow {
 
+// kMeasured: each mark's height from its tag's range and the plan's height as a
+// prior (survey/mark_height.h); kAssumed: the mark at the plan's height, exactly
+// (the method before issue 14; the paper method always assumes).
+enum class HeightMode { kMeasured, kAssumed };
+const char* ToString(HeightMode mode);  // "measured" | "assumed"
+
 struct SolveOptions {
   SolveMethod method = SolveMethod::kAdjusted;
-  double mounting_sigma_position = 0.002;     // metres per axis
-  double mounting_sigma_yaw = 0.0034906585;   // radians (0.2 deg)
+  HeightMode height = HeightMode::kMeasured;
+  // The corner σ the range assumes at least (pixels): 0.1 px worst-corner, a stated
+  // assumption for real, gamma-encoded camera frames (issue 14) until measured.
+  double min_corner_sigma_px = 0.1;
   AdjustedResectionOptions resection;
   Status Check() const;
 };

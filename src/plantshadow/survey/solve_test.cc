@@ -55,9 +55,10 @@ TEST(SolveShadow, AdjustedRecoversTheTruthFromNoiseFreeObservations) {
     EXPECT_LT(std::abs(WrapAngle(f.plant_from_facility.yaw - s.facility_truth[k].yaw)), 1e-6) << f.id;
     const PlanarPose marker = s.facility_truth[k] * s.plant.facilities[k].facility_from_marker;
     EXPECT_LT((f.plant_from_marker.position - marker.position).norm(), 1e-6) << f.id;
-    // σ_xy at least the mounting σ (2 mm per axis), below a centimetre.
+    // σ_xy at least the mounting σ (2 mm per axis); below 1.5 cm with the height's σ in it (the
+    // plan's DIN row 3 floor, 7.5 mm, against ranges from 0.2 px corners on quads of about 60 px).
     EXPECT_GT(f.SigmaXy(), 0.002 * std::sqrt(2.0)) << f.id;
-    EXPECT_LT(f.SigmaXy(), 0.01) << f.id;
+    EXPECT_LT(f.SigmaXy(), 0.015) << f.id;
     EXPECT_GT(f.SigmaYaw(), DegToRad(0.2) * 0.99) << f.id;
   }
   ASSERT_EQ(shadow.landmarks.size(), 5u);
@@ -234,11 +235,14 @@ TEST(SolveShadow, SeveralSightingsOfAMarkAreCombinedByTheirInformation) {
 }
 
 TEST(SolveShadow, MountingSigmaEntersTheFacilitySigma) {
+  // The plant file's per-facility mounting σ; the height assumed, so only x, y take it.
   const SolveScene s = MakeSolveScene();
-  SolveOptions loose;
-  loose.mounting_sigma_position = 0.02;
-  const auto base = SolveShadow(s.plant, s.observations);
-  const auto wide = SolveShadow(s.plant, s.observations, loose);
+  Plant loose = s.plant;
+  for (Facility& f : loose.facilities) f.mounting_sigma_position = 0.02;
+  SolveOptions assumed;
+  assumed.height = HeightMode::kAssumed;
+  const auto base = SolveShadow(s.plant, s.observations, assumed);
+  const auto wide = SolveShadow(loose, s.observations, assumed);
   ASSERT_TRUE(base.ok() && wide.ok());
   for (size_t k = 0; k < 3; ++k) {
     const double sb = base->shadow.facilities[k].SigmaXy(), sw = wide->shadow.facilities[k].SigmaXy();
@@ -249,8 +253,11 @@ TEST(SolveShadow, MountingSigmaEntersTheFacilitySigma) {
 
 TEST(SolveShadow, BadInputIsRefused) {
   const SolveScene s = MakeSolveScene();
+  Plant bad_mount = s.plant;
+  bad_mount.facilities[0].mounting_sigma_yaw = -1.0;
+  EXPECT_EQ(SolveShadow(bad_mount, s.observations).error().code, ErrorCode::kInvalidArgument);
   SolveOptions bad;
-  bad.mounting_sigma_yaw = -1.0;
+  bad.min_corner_sigma_px = -1.0;
   EXPECT_EQ(SolveShadow(s.plant, s.observations, bad).error().code, ErrorCode::kInvalidArgument);
   Observations no_sigma = s.observations;
   no_sigma.angular_sigma = 0.0;

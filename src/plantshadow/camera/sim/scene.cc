@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "plantshadow/geometry/line_box.h"
+#include "plantshadow/plant/hall_truth.h"
 #include "plantshadow/vision/tag_family.h"
 #include "plantshadow/vision/tag_geometry.h"
 #include "plantshadow/vision/tag_image.h"
@@ -55,7 +56,8 @@ class SceneTagMaker {
   SceneTagMaker(const std::string& where, const TagFamily& family, double quad_edge, Scene& scene)
       : where_(where), family_(family), quad_edge_(quad_edge), scene_(scene) {}
 
-  Status Add(int tag_id, bool is_landmark, const std::string& owner, const Rigid3d& plant_from_tag) {
+  // `scale`: the printed size over the nominal (HallTruth::TagScale).
+  Status Add(int tag_id, bool is_landmark, const std::string& owner, const Rigid3d& plant_from_tag, double scale) {
     const TagFamilyLayout& layout = family_.layout();
     if (tag_id < 0 || tag_id >= layout.num_codes) {
       return MakeError(ErrorCode::kInvalidArgument, where_ + ": " + (is_landmark ? "landmark '" : "facility '") +
@@ -74,10 +76,10 @@ class SceneTagMaker {
     tag.is_landmark = is_landmark;
     tag.owner = owner;
     tag.plant_from_tag = plant_from_tag;
-    tag.quad_edge = quad_edge_;
+    tag.quad_edge = quad_edge_ * scale;
     tag.total_width = layout.total_width;
     tag.width_at_border = layout.width_at_border;
-    tag.cell = quad_edge_ / layout.width_at_border;
+    tag.cell = tag.quad_edge / layout.width_at_border;
     tag.outer_edge = tag.cell * layout.total_width;
     tag.bitmap = it->second;
     scene_.tags.push_back(std::move(tag));
@@ -92,16 +94,16 @@ class SceneTagMaker {
   std::map<int, cv::Mat> bitmaps_;
 };
 
-// Facilities: a box each (at its true pose) and its tag.
-Status AddSceneFacilities(const Plant& plant, const std::string& where, SceneTagMaker& tags, Scene& scene) {
-  const SimulationSpec& sim = *plant.simulation;
+// Facilities: a box each (at its true pose, on the true floor) and its tag.
+Status AddSceneFacilities(const Plant& plant, const HallTruth& truth, const std::string& where, SceneTagMaker& tags,
+                          Scene& scene) {
   for (const Facility& f : plant.facilities) {
-    const auto pose = sim.plant_from_facility.find(f.id);
-    if (pose == sim.plant_from_facility.end()) {
+    const std::optional<PlanarPose> pose = truth.PlantFromFacility(f.id);
+    if (!pose) {
       return MakeError(ErrorCode::kInvalidArgument,
                        where + ": simulation.plant_from_facility has no true pose for facility '" + f.id + "'");
     }
-    const PlanarPose& plant_from_facility = pose->second;
+    const PlanarPose& plant_from_facility = *pose;
     if (!(f.shape.size.array() > 0.0).all()) {
       return MakeError(ErrorCode::kInvalidArgument,
                        where + ": facility '" + f.id + "': shape size must be > 0 metres on every axis");
@@ -118,10 +120,8 @@ Status AddSceneFacilities(const Plant& plant, const std::string& where, SceneTag
     box.plant_from_box = Rigid3d(plant_from_f.rotation, plant_from_f * centre_in_f);
     box.albedo = GreyFromName(f.id, 70.0f, 170.0f);
     scene.boxes.push_back(box);
-    if (f.tag_id >= 0) {
-      const PlanarPose plant_from_marker = plant_from_facility * f.facility_from_marker;
-      PS_RETURN_IF_ERROR(tags.Add(f.tag_id, false, f.id, plant_from_marker.ToRigid()));
-    }
+    if (f.tag_id >= 0)
+      PS_RETURN_IF_ERROR(tags.Add(f.tag_id, false, f.id, truth.PlantFromMarker(f), truth.TagScale(f.tag_id)));
   }
   return Status::Ok();
 }
@@ -144,7 +144,7 @@ Status AddSceneColumns(const Plant& plant, const std::string& where, Scene& scen
 }
 
 // Landmarks at their true positions (the simulation may have bumped them).
-Status AddSceneLandmarks(const Plant& plant, const std::string& where, SceneTagMaker& tags) {
+Status AddSceneLandmarks(const Plant& plant, const HallTruth& truth, const std::string& where, SceneTagMaker& tags) {
   const SimulationSpec& sim = *plant.simulation;
   for (const Landmark& l : plant.landmarks) {
     const auto bumped = sim.landmark_true_position.find(l.id);
@@ -154,7 +154,7 @@ Status AddSceneLandmarks(const Plant& plant, const std::string& where, SceneTagM
       return MakeError(ErrorCode::kInvalidArgument,
                        where + ": landmark '" + l.id + "': plant_from_tag_rotation is not a rotation matrix");
     }
-    PS_RETURN_IF_ERROR(tags.Add(l.tag_id, true, l.id, Rigid3d(r, position)));
+    PS_RETURN_IF_ERROR(tags.Add(l.tag_id, true, l.id, Rigid3d(r, position), truth.TagScale(l.tag_id)));
   }
   return Status::Ok();
 }
@@ -185,9 +185,10 @@ Result<Scene> BuildScene(const Plant& plant) {
     return MakeError(ErrorCode::kInvalidArgument, where + ": markers.size must be > 0 metres");
   }
   SceneTagMaker tags(where, *family, quad_edge, scene);
-  PS_RETURN_IF_ERROR(AddSceneFacilities(plant, where, tags, scene));
+  const HallTruth truth(plant);
+  PS_RETURN_IF_ERROR(AddSceneFacilities(plant, truth, where, tags, scene));
   PS_RETURN_IF_ERROR(AddSceneColumns(plant, where, scene));
-  PS_RETURN_IF_ERROR(AddSceneLandmarks(plant, where, tags));
+  PS_RETURN_IF_ERROR(AddSceneLandmarks(plant, truth, where, tags));
   return scene;
 }
 

@@ -4,11 +4,14 @@
 //   - the hall [0, L] x [0, W] x [0, H]: floor (1 m slabs of a few grey levels),
 //     walls (2 m x 1 m panels), ceiling; rendered by ray casting;
 //   - boxes (oriented, plant frame): every facility at its TRUE pose
-//     simulation->plant_from_facility[id] (box: Shape::size and ::origin; a model
+//     HallTruth::PlantFromFacility (plant/hall_truth.h: the simulation's pose on
+//     the simulated floor) (box: Shape::size and ::origin; a model
 //     facility is rendered as a box of Shape::size, its bounding size, for now),
 //     and every column from floor to ceiling;
-//   - tags: measure marks at plant_from_facility * facility_from_marker (tag +z
-//     along the plant's +z, +x at the mark's yaw), landmarks at their true position
+//   - tags: measure marks at HallTruth::PlantFromMarker (the true facility *
+//     facility_from_marker, tilted by simulation.marker_tilt; tag +z along the
+//     plant's +z when level, +x at the mark's yaw), each printed at
+//     HallTruth::TagScale times the nominal size (landmarks too); landmarks at their true position
 //     (simulation->landmark_true_position[id] when bumped, else the survey position)
 //     with plant_from_tag_rotation. Tag frame T as in plant/plant.h: +x right, +y up
 //     of the printed tag, +z out of the printed face.
