@@ -17,6 +17,7 @@
 #include "plantshadow/calibrate/motion_latency.h"
 #include "plantshadow/calibrate/zoom_calibration.h"
 #include "plantshadow/capture/camera_source.h"
+#include "plantshadow/capture/capture.h"
 #include "plantshadow/core/units.h"
 #include "plantshadow/plant/plant_file.h"
 #include "plantshadow/plant/scenarios.h"
@@ -145,7 +146,7 @@ int Run(bool axes, const CalibrateArgs& a) {
   }
   auto layout = ReferenceLayoutFromPlant(*plant, layout_options);
   if (!layout.ok()) return Fail(layout.error().message);
-  auto detector = AprilTagDetector::Create({});
+  auto detector = AprilTagDetector::Create(DetectorOptionsFor(*plant, initial));
   if (!detector.ok()) return Fail(detector.error().message);
   CameraRequest request = a.camera.ToRequest();
   request.open.seed = a.seed;

@@ -82,7 +82,9 @@ Result<SessionOptions> SessionOptionsFrom(const CaptureFlags& flags) {
 
 // Scans, writes and prints the summary: the part of a capture after its session is open.
 int RunSession(CaptureSession& session, const CaptureFlags& flags) {
-  auto detector = AprilTagDetector::Create({});
+  // The plant's tag family, the profile's camera response.
+  auto detector = AprilTagDetector::Create(DetectorOptionsFor(
+      session.plant(), session.options().capture.profile.value_or(DefaultCameraProfile())));
   if (!detector.ok()) return Fail(detector.error().message);
   auto capture = session.Scan(*detector);
   EndProgress();

@@ -1,4 +1,4 @@
-// `plantshadow detect IMAGE... [--family F]... [--json] [--bits N] [--decimate D]`:
+// `plantshadow detect IMAGE... [--family F]... [--json] [--bits N] [--decimate D] [--response R]`:
 // AprilTag detections of image files (vision/apriltag_detector.h), a table by
 // default or JSON with --json:
 //   [{"file", "width", "height", "detections": [{"id", "family", "hamming",
@@ -28,8 +28,9 @@ struct DetectArgs {
   std::vector<std::string> images;
   std::vector<std::string> families;
   bool json = false;
-  int bits = 1;
+  int bits = kFamilyErrorBits;  // each family's default (vision/tag_family.h DefaultErrorBits)
   double decimate = 2.0;
+  std::string response = "srgb";
 };
 
 nlohmann::json ToJson(const TagDetection& d) {
@@ -51,6 +52,9 @@ int RunDetect(const DetectArgs& args) {
   if (!args.families.empty()) options.families = args.families;
   options.error_bits = args.bits;
   options.quad_decimate = args.decimate;
+  auto response = ParseCameraResponse(args.response);
+  if (!response.ok()) return Fail("--response: " + response.error().message);
+  options.response = *response;
   auto detector = AprilTagDetector::Create(options);
   if (!detector.ok()) return Fail(detector.error().ToString());
   int exit_code = 0;
@@ -106,7 +110,11 @@ RunFn SetupDetect(CLI::App& sub) {
   sub.add_option("images", args->images, "Image files (PNG, JPEG, ...)")->required();
   sub.add_option("--family", args->families, "Tag family (repeatable; default tagStandard52h13)");
   sub.add_flag("--json", args->json, "Print JSON instead of a table");
-  sub.add_option("--bits", args->bits, "Error bits corrected (0..3; 2 needs GBs for 52h13)")->capture_default_str();
+  sub.add_option("--bits", args->bits,
+                 "Error bits corrected (0..3; default -1: per family, 2 where the table is small, 1 for 52h13)")
+      ->capture_default_str();
+  sub.add_option("--response", args->response, "Camera response of the images: srgb, linear or \"gamma G\"")
+      ->capture_default_str();
   sub.add_option("--decimate", args->decimate, "Quad search decimation (>= 1)")->capture_default_str();
   return [args] { return RunDetect(*args); };
 }

@@ -50,7 +50,7 @@ Result<std::string> TriggeredCapture(const Plant& plant, const std::string& yaml
   options.history_db = db;
   auto session = CaptureSession::Open(plant, options);
   if (!session.ok()) return session.error();
-  auto detector = AprilTagDetector::Create({});
+  auto detector = AprilTagDetector::Create(DetectorOptionsFor(plant, DefaultCameraProfile()));
   if (!detector.ok()) return detector.error();
   auto capture = session->Scan(*detector);
   if (!capture.ok()) return capture.error();

@@ -14,6 +14,7 @@
 #include "capture_options.h"
 #include "command.h"
 #include "plantshadow/capture/camera_source.h"
+#include "plantshadow/capture/capture.h"
 #include "plantshadow/core/atomic_file.h"
 #include "plantshadow/core/log.h"
 #include "plantshadow/plant/plant_file.h"
@@ -148,9 +149,10 @@ int RunWatch(const WatchArgs& args) {
   if (!db.ok()) return Fail(db.error().message);
   auto mqtt = ConnectMqtt(args.mqtt, watched->db_path);
   if (!mqtt.ok()) return Fail(mqtt.error().message);
-  auto detector = AprilTagDetector::Create({});
-  if (!detector.ok()) return Fail(detector.error().message);
   WatchOptions options;
+  auto detector =
+      AprilTagDetector::Create(DetectorOptionsFor(plant, options.capture.profile.value_or(DefaultCameraProfile())));
+  if (!detector.ok()) return Fail(detector.error().message);
   options.every_s = *every;
   options.count = args.count;
   options.full_scan_every = args.full_every;

@@ -25,7 +25,7 @@ class DetectCommandTest : public ::testing::Test {
   void SetUp() override {
     dir_ = std::filesystem::temp_directory_path() / ("ps_detect_" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir_);
-    // tagStandard52h13 id 42, quad corners known.
+    // tagStandard52h13 id 42, quad corners known; linear grey levels (detect --response linear).
     cv::Mat image(240, 320, CV_8UC1, cv::Scalar(128));
     corners_ << 110.3, 210.3, 200.1, 120.2,  //
         170.4, 160.2, 70.6, 80.1;
@@ -41,7 +41,7 @@ class DetectCommandTest : public ::testing::Test {
 };
 
 TEST_F(DetectCommandTest, JsonHasTheTagAndItsCorners) {
-  const CliRun r = RunCli("detect --json " + (dir_ / "tag.png").string(), dir_);
+  const CliRun r = RunCli("detect --json --response linear " + (dir_ / "tag.png").string(), dir_);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j.size(), 1u);
@@ -81,6 +81,7 @@ TEST_F(DetectCommandTest, BrokenFileNamedOthersStillProcessed) {
 TEST_F(DetectCommandTest, BadOptionsFail) {
   EXPECT_EQ(RunCli("detect --bits 9 " + (dir_ / "tag.png").string(), dir_).exit_code, 1);
   EXPECT_EQ(RunCli("detect --family tagNope " + (dir_ / "tag.png").string(), dir_).exit_code, 1);
+  EXPECT_EQ(RunCli("detect --response sRGB " + (dir_ / "tag.png").string(), dir_).exit_code, 1);
 }
 
 }  // namespace

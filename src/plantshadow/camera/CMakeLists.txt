@@ -12,8 +12,8 @@ plantshadow_library(camera
   SOURCES camera_profile.cc camera_uri.cc jpeg_image.cc ptz_position.cc rest_wait.cc zoom_model.cc
   TESTS camera_profile_test.cc camera_uri_test.cc jpeg_image_test.cc ptz_position_test.cc rest_wait_test.cc
         zoom_model_test.cc
-  PUBLIC plantshadow_core plantshadow_geometry opencv_core
-  PRIVATE plantshadow_vision yaml-cpp opencv_imgcodecs
+  PUBLIC plantshadow_core plantshadow_geometry plantshadow_vision opencv_core
+  PRIVATE yaml-cpp opencv_imgcodecs
   TEST_DEPS plantshadow_plant)
 
 foreach(part http sim vapix onvif factory emulator)

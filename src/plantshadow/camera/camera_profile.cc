@@ -87,6 +87,29 @@ CameraProfile ReadProfile(const Parser& p, const YAML::Node& doc) {
     }
     m.Finish();
   }
+  if (root.Has("response")) {
+    const YAML::Node node = root.Value("response");
+    if (node.IsMap()) {
+      MapReader r(p, node, root.KeyMark("response"), "response");
+      profile.response.kind = CameraResponse::Kind::kTable;
+      const YAML::Node list = r.Value("table");
+      if (!list.IsSequence() || list.size() != 256) {
+        r.Fail("table", "expected a list of 256 linear values in 0..1, one per code 0..255");
+      }
+      profile.response.table.clear();
+      for (size_t i = 0; i < list.size(); ++i) {
+        const YAML::Node item = list[i];
+        profile.response.table.push_back(NumberOf(p, item, item.Mark().is_null() ? r.KeyMark("table") : item.Mark(),
+                                                  "response.table[" + std::to_string(i) + "]", " in 0..1"));
+      }
+      r.Finish();
+    } else {
+      Result<CameraResponse> parsed = ParseCameraResponse(root.Text("response", std::nullopt, true));
+      if (!parsed.ok()) p.Fail(root.KeyMark("response"), "response", parsed.error().message);
+      profile.response = *parsed;
+    }
+    if (Status ok = profile.response.Check(); !ok.ok()) p.Fail(root.KeyMark("response"), "response", ok.error().message);
+  }
   root.Finish();
   const Status ok = profile.Check();
   if (!ok.ok()) p.Fail(doc.Mark(), "profile", ok.error().message);
@@ -187,6 +210,13 @@ std::string ToCameraProfileYaml(const CameraProfile& p) {
   if (p.motion_start_latency_s) {
     out << "motion:\n  start_latency_s: " << Num(*p.motion_start_latency_s) << "\n";
     if (p.motion_start_latency_median_s) out << "  start_latency_median_s: " << Num(*p.motion_start_latency_median_s) << "\n";
+  }
+  if (p.response.kind == CameraResponse::Kind::kTable) {
+    out << "response:\n  table: [";
+    for (size_t i = 0; i < p.response.table.size(); ++i) out << (i ? ", " : "") << Num(p.response.table[i]);
+    out << "]\n";
+  } else {
+    out << "response: " << p.response.Describe() << "\n";
   }
   return out.str();
 }

@@ -22,6 +22,9 @@
 // first position reading that showed motion (wall seconds, the command's and the
 // reading's round trips included). The drivers wait that long for a move to begin
 // before they count readings as rest (rest_wait.h): MotionStartTimeout.
+//   response: srgb | linear | gamma <g> | {table: [256 linear values, one per code]}
+//     (the camera response the detector linearises with before its sub-pixel
+//     edge fit, vision/camera_response.h; default srgb, what IP cameras deliver)
 #pragma once
 
 #include <filesystem>
@@ -31,6 +34,7 @@
 #include "plantshadow/camera/zoom_model.h"
 #include "plantshadow/core/error.h"
 #include "plantshadow/geometry/axis_correction.h"
+#include "plantshadow/vision/camera_response.h"
 
 namespace plantshadow {
 
@@ -46,6 +50,7 @@ struct CameraProfile {
   // largest and the median measured (calibrate); unset if never measured.
   std::optional<double> motion_start_latency_s;
   std::optional<double> motion_start_latency_median_s;
+  CameraResponse response = CameraResponse::Srgb();
 
   // The correction for readings taken after a move toward increasing pan and
   // tilt (the scan's approach): the axes lag by half their backlash.

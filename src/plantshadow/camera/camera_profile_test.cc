@@ -1,5 +1,7 @@
 #include "plantshadow/camera/camera_profile.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "plantshadow/core/units.h"
@@ -79,6 +81,41 @@ TEST(CameraProfile, MotionStartLatencyRoundTripAndTimeout) {
   ASSERT_FALSE(no_max.ok());
   EXPECT_NE(no_max.error().message.find("c.yaml:4: motion.start_latency_s: missing"), std::string::npos)
       << no_max.error().message;
+}
+
+TEST(CameraProfile, ResponseDefaultsToSrgbAndRoundTripsEveryForm) {
+  EXPECT_EQ(DefaultCameraProfile().response.kind, CameraResponse::Kind::kSrgb);
+  const std::string base =
+      "model: x\nzoom: {hfov_wide_deg: 59.2, hfov_tele_deg: 6}\nrepeatability: {range_at_approach_speed_deg: 0.02}\n";
+  auto none = ParseCameraProfileYaml(base, "p.yaml");
+  ASSERT_TRUE(none.ok()) << none.error().ToString();
+  EXPECT_EQ(none->response.kind, CameraResponse::Kind::kSrgb);  // a profile without the key: the default
+  auto gamma = ParseCameraProfileYaml(base + "response: gamma 2.4\n", "p.yaml");
+  ASSERT_TRUE(gamma.ok()) << gamma.error().ToString();
+  EXPECT_EQ(gamma->response.kind, CameraResponse::Kind::kGamma);
+  EXPECT_DOUBLE_EQ(gamma->response.gamma, 2.4);
+  CameraProfile calibrated = DefaultCameraProfile();
+  calibrated.response.kind = CameraResponse::Kind::kTable;
+  for (int i = 0; i < 256; ++i) calibrated.response.table.push_back(std::pow(i / 255.0, 2.1));
+  auto back = ParseCameraProfileYaml(ToCameraProfileYaml(calibrated), "p.yaml");
+  ASSERT_TRUE(back.ok()) << back.error().ToString();
+  ASSERT_EQ(back->response.table.size(), 256u);
+  EXPECT_DOUBLE_EQ(back->response.table[77], calibrated.response.table[77]);
+  auto linear = ParseCameraProfileYaml(ToCameraProfileYaml([] {
+                                         CameraProfile p = DefaultCameraProfile();
+                                         p.response = CameraResponse::Linear();
+                                         return p;
+                                       }()),
+                                       "p.yaml");
+  ASSERT_TRUE(linear.ok());
+  EXPECT_EQ(linear->response.kind, CameraResponse::Kind::kLinear);
+  // Bad input names the file, line and field.
+  auto bad = ParseCameraProfileYaml(base + "response: sRGB\n", "p.yaml");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("p.yaml:4: response:"), std::string::npos) << bad.error().message;
+  auto short_table = ParseCameraProfileYaml(base + "response: {table: [0, 0.5, 1]}\n", "p.yaml");
+  ASSERT_FALSE(short_table.ok());
+  EXPECT_NE(short_table.error().message.find("256"), std::string::npos) << short_table.error().message;
 }
 
 }  // namespace

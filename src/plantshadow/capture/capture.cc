@@ -1,5 +1,6 @@
 #include "plantshadow/capture/capture.h"
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <set>
@@ -7,6 +8,7 @@
 #include "plantshadow/export/exporter.h"
 #include "plantshadow/survey/plan_svg.h"
 #include "plantshadow/survey/report.h"
+#include "plantshadow/vision/tag_family.h"
 
 namespace plantshadow {
 
@@ -25,11 +27,30 @@ Result<CaptureResult> RunCapture(const Plant& plant, PtzCamera& camera, AprilTag
   return RunCapture(plant, camera, detector, options, &state, {});
 }
 
+AprilTagDetectorOptions DetectorOptionsFor(const Plant& plant, const CameraProfile& profile) {
+  AprilTagDetectorOptions options;
+  options.families = {plant.markers.family};
+  options.error_bits = kFamilyErrorBits;
+  options.response = profile.response;
+  return options;
+}
+
 Result<ScanSetup> PrepareScan(const Plant& plant, const CaptureOptions& options) {
   ScanSetup setup{options.profile.value_or(DefaultCameraProfile()), DefaultScanOptions(options.strategy)};
   PS_RETURN_IF_ERROR(setup.profile.Check());
   setup.scan.angular_sigma = setup.profile.ReadingSigma();
   setup.scan.seed = options.seed.value_or(plant.simulation ? plant.simulation->seed : 0u);
+  // The scans' quad sizes were set for tagStandard52h13 (6 cells across the quad):
+  // a family with more cells across needs a larger quad for the same pixels per
+  // cell to decode (tag36h11: 8 cells, x 4/3; measured: paper-line in tag36h11
+  // missed its two farthest marks without this).
+  auto layout = GetTagFamilyLayout(plant.markers.family);
+  if (!layout.ok()) return layout.error().WithContext("markers.family");
+  const double cells = std::max(1.0, layout->width_at_border / 6.0);
+  setup.scan.guided_search.min_quad_px *= cells;
+  setup.scan.rough.min_quad_px *= cells;
+  setup.scan.fast.min_quad_px *= cells;
+  setup.scan.fast.target_quad_px *= cells;
   return setup;
 }
 

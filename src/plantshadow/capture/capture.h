@@ -51,6 +51,13 @@ struct ScanSetup {
 };
 Result<ScanSetup> PrepareScan(const Plant& plant, const CaptureOptions& options);
 
+// The detector every command that scans a plant uses: the plant file's tag
+// family (markers.family) with that family's default error bits
+// (DefaultErrorBits, vision/tag_family.h: 2 where the decode table is small, as
+// for tag36h11 and tagStandard41h12; 1 for tagStandard52h13), and the camera
+// profile's response for the sub-pixel edge fit.
+AprilTagDetectorOptions DetectorOptionsFor(const Plant& plant, const CameraProfile& profile);
+
 struct CaptureResult {
   Observations observations;
   Solution solution;

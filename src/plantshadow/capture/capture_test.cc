@@ -37,6 +37,33 @@ TEST(Capture, PaperLineFastAdjustedFindsEveryFacilityAccurately) {
   EXPECT_LT(capture->observations.TotalSeconds(), 120.0);
 }
 
+// The family of the plant file is the family the capture detects: paper-line
+// printed in tag36h11 or tagStandard41h12 (each family's default error bits)
+// finds every tag and is as accurate as in tagStandard52h13.
+TEST(Capture, EveryFamilyOfThePlantFileIsTheOneDetected) {
+  for (const std::string family : {"tag36h11", "tagStandard41h12"}) {
+    auto plant = LoadScenario("paper-line");
+    ASSERT_TRUE(plant.ok()) << plant.error().ToString();
+    plant->markers.family = family;
+    const AprilTagDetectorOptions options = DetectorOptionsFor(*plant, DefaultCameraProfile());
+    EXPECT_EQ(options.families, std::vector<std::string>{family});
+    auto detector = AprilTagDetector::Create(options);
+    ASSERT_TRUE(detector.ok()) << detector.error().ToString();
+    auto camera = OpenCamera(*plant, "", 11u);
+    ASSERT_TRUE(camera.ok()) << camera.error().ToString();
+    auto capture = RunCapture(*plant, **camera, *detector, {});
+    ASSERT_TRUE(capture.ok()) << family << ": " << capture.error().ToString();
+    std::string missing;
+    for (int id : capture->observations.missing_tags) missing += " " + std::to_string(id);
+    EXPECT_TRUE(capture->observations.missing_tags.empty()) << family << ": missing" << missing;
+    auto acc = CompareWithTruth(capture->solution.shadow, plant->simulation);
+    ASSERT_TRUE(acc.has_value());
+    EXPECT_EQ(acc->facilities.size(), plant->facilities.size()) << family;
+    EXPECT_LT(acc->max_xy_error, 0.010) << family << ": " << capture->report_json;
+    EXPECT_LT(RadToDeg(acc->max_abs_yaw_error), 0.3) << family;
+  }
+}
+
 // A column between the camera and F4's mark (and nothing else): the scan says
 // the mark is hidden at the planned layout instead of sweeping the whole hall
 // for it, and measures everything else as before.

@@ -144,6 +144,11 @@ struct MechanicsModel {
   double command_latency_s = 0.05;
   double frame_rate_hz = 25.0;
   double stream_latency_s = 0.12;
+  // The camera reports rest this long before its axes have stopped and settled,
+  // so the first frame after a move may be exposed while the head still moves
+  // (slowly: the end of the deceleration, or a slow move's cruise) and is smeared
+  // (ImagingModel::exposure_time_s). 0: the paper's camera, which does not.
+  double rest_report_lead_s = 0.0;
 };
 
 struct ImagingModel {
@@ -155,6 +160,16 @@ struct ImagingModel {
   double noise_sigma = 2.0;      // grey levels (0..255)
   double exposure_variation = 0.08;
   int jpeg_quality = 85;
+  // The camera response of the frames (vision/camera_response.h): "linear",
+  // "srgb" or "gamma <g>". The scene's light is linear; blur mixes it before
+  // the response encodes it, as in a real camera.
+  std::string response = "srgb";
+  double exposure = 1.0;   // gain on the scene's light; above about 1.15 the white paper clips (over-exposure)
+  double contrast = 1.0;   // lighting contrast: light' = c light + (1 - c) half scale (veiling glare, haze)
+  double exposure_time_s = 0.01;  // shutter: how far a frame exposed while the head moves is smeared
+  // After a move that changes the zoom the camera reports rest only this much
+  // later (its autofocus; no published figure for the M5525-E: a sensitivity).
+  double autofocus_time_s = 0.0;
 };
 
 // How the tags were really printed: the batch's scale error and each tag's own.

@@ -256,6 +256,7 @@ void ReadMechanics(MapReader& m, MechanicsModel& k) {
       {"command_latency_s", &k.command_latency_s, 0.0, " in seconds"},
       {"frame_rate_hz", &k.frame_rate_hz, 1e-9, " in hertz"},
       {"stream_latency_s", &k.stream_latency_s, 0.0, " in seconds"},
+      {"rest_report_lead_s", &k.rest_report_lead_s, 0.0, " in seconds"},
   };
   for (const auto& f : fields) {
     *f.value = m.OptionalNumber(f.key, *f.value, f.unit);
@@ -264,6 +265,15 @@ void ReadMechanics(MapReader& m, MechanicsModel& k) {
   }
   if (k.max_speed_deg_s < k.min_speed_deg_s) m.Fail("max_speed_deg_s", "expected max_speed_deg_s >= min_speed_deg_s");
   m.Finish();
+}
+
+// The camera responses vision/camera_response.h parses (plant/ may not include vision/).
+bool IsResponseName(const std::string& text) {
+  if (text == "linear" || text == "srgb") return true;
+  std::istringstream in(text);
+  std::string word;
+  double g = 0.0;
+  return in >> word && word == "gamma" && in >> g && (in >> std::ws).eof() && g >= 0.2 && g <= 5.0;
 }
 
 void ReadImaging(MapReader& m, ImagingModel& k) {
@@ -285,6 +295,23 @@ void ReadImaging(MapReader& m, ImagingModel& k) {
     if (*v < 0) m.Fail(key, "expected a number >= 0, got " + MapReader::Num(*v));
   }
   int_in("jpeg_quality", k.jpeg_quality, 1, 100);
+  k.response = m.Text("response", k.response, true);
+  if (!IsResponseName(k.response)) {
+    m.Fail("response", "expected linear, srgb or gamma <g> with g from 0.2 to 5 (e.g. gamma 2.2), got '" + k.response + "'");
+  }
+  struct Range {
+    const char* key;
+    double* value;
+    double min, max;
+    const char* expected;
+  };
+  for (const Range& r : {Range{"exposure", &k.exposure, 0.05, 20.0, "a gain from 0.05 to 20"},
+                         Range{"contrast", &k.contrast, 1e-9, 1.0, "a fraction > 0 and <= 1"},
+                         Range{"exposure_time_s", &k.exposure_time_s, 0.0, 1.0, "0 to 1 seconds"},
+                         Range{"autofocus_time_s", &k.autofocus_time_s, 0.0, 10.0, "0 to 10 seconds"}}) {
+    *r.value = m.OptionalNumber(r.key, *r.value, "");
+    if (!(*r.value >= r.min && *r.value <= r.max)) m.Fail(r.key, std::string("expected ") + r.expected + ", got " + MapReader::Num(*r.value));
+  }
   m.Finish();
 }
 
@@ -621,7 +648,8 @@ void EmitSimulationModels(YAML::Emitter& out, const SimulationSpec& sim) {
            {"zoom_travel_time_s", k.zoom_travel_time_s},
            {"command_latency_s", k.command_latency_s},
            {"frame_rate_hz", k.frame_rate_hz},
-           {"stream_latency_s", k.stream_latency_s}})
+           {"stream_latency_s", k.stream_latency_s},
+           {"rest_report_lead_s", k.rest_report_lead_s}})
     EmitKeyValue(out, key, Num(v));
   out << YAML::EndMap;
   const ImagingModel& im = sim.imaging;
@@ -634,6 +662,11 @@ void EmitSimulationModels(YAML::Emitter& out, const SimulationSpec& sim) {
   EmitKeyValue(out, "noise_sigma", Num(im.noise_sigma));
   EmitKeyValue(out, "exposure_variation", Num(im.exposure_variation));
   out << YAML::Key << "jpeg_quality" << YAML::Value << im.jpeg_quality;
+  EmitKeyValue(out, "response", im.response);
+  EmitKeyValue(out, "exposure", Num(im.exposure));
+  EmitKeyValue(out, "contrast", Num(im.contrast));
+  EmitKeyValue(out, "exposure_time_s", Num(im.exposure_time_s));
+  EmitKeyValue(out, "autofocus_time_s", Num(im.autofocus_time_s));
   out << YAML::EndMap;
 }
 

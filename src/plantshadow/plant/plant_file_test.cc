@@ -163,6 +163,12 @@ TEST(PlantFile, EveryRuleRefusesWithFileLineAndField) {
       {"  seed: 3\n", "  seed: 3\n  mechanics: {backlash: 1}\n", "t.yaml:36: simulation.mechanics.backlash: unknown key"},
       {"  seed: 3\n", "  seed: 3\n  imaging: {jpeg_quality: 101}\n",
        "t.yaml:36: simulation.imaging.jpeg_quality: expected an integer from 1 to 100, got 101"},
+      {"  seed: 3\n", "  seed: 3\n  imaging: {response: sRGB}\n",
+       "t.yaml:36: simulation.imaging.response: expected linear, srgb or gamma <g> with g from 0.2 to 5"},
+      {"  seed: 3\n", "  seed: 3\n  imaging: {contrast: 0}\n",
+       "t.yaml:36: simulation.imaging.contrast: expected a fraction > 0 and <= 1, got 0"},
+      {"  seed: 3\n", "  seed: 3\n  mechanics: {rest_report_lead_s: -0.1}\n",
+       "t.yaml:36: simulation.mechanics.rest_report_lead_s: expected a number >= 0 in seconds, got -0.1"},
       {"  seed: 3\n", "  seed: -3\n", "t.yaml:35: simulation.seed: expected an integer from 0 to 4294967295, got -3"},
       {"  columns:\n    - {id: C1, x: 10, y: 5, size: [0.4, 0.4]}\n", "  columns: 5\n", "t.yaml:7: hall.columns: expected a list"},
       // Issue 17: absurd sizes and coordinates once passed every check and reached the exports.
@@ -314,6 +320,12 @@ Plant FullPlant() {
   sim.imaging.hfov_tele_deg = 5.5;
   sim.imaging.noise_sigma = 0.0;
   sim.imaging.jpeg_quality = 95;
+  sim.imaging.response = "gamma 1.8";
+  sim.imaging.exposure = 1.4;
+  sim.imaging.contrast = 0.3;
+  sim.imaging.exposure_time_s = 0.02;
+  sim.imaging.autofocus_time_s = 0.7;
+  sim.mechanics.rest_report_lead_s = 0.04;
   p.simulation = sim;
   return p;
 }
@@ -401,12 +413,12 @@ void ExpectSamePlant(const Plant& a, const Plant& b) {
                        ma.repeatability_at_min_speed_deg, ma.tilt_error_slope, ma.tilt_error_offset_deg,
                        ma.tilt_axis_offset_deg, ma.pan_offset_deg, ma.readout_resolution_deg, ma.min_speed_deg_s,
                        ma.max_speed_deg_s, ma.acceleration_deg_s2, ma.settle_time_s, ma.zoom_travel_time_s,
-                       ma.command_latency_s, ma.frame_rate_hz, ma.stream_latency_s};
+                       ma.command_latency_s, ma.frame_rate_hz, ma.stream_latency_s, ma.rest_report_lead_s};
   const double fb[] = {mb.pan_backlash_deg, mb.tilt_backlash_deg, mb.repeatability_at_full_speed_deg,
                        mb.repeatability_at_min_speed_deg, mb.tilt_error_slope, mb.tilt_error_offset_deg,
                        mb.tilt_axis_offset_deg, mb.pan_offset_deg, mb.readout_resolution_deg, mb.min_speed_deg_s,
                        mb.max_speed_deg_s, mb.acceleration_deg_s2, mb.settle_time_s, mb.zoom_travel_time_s,
-                       mb.command_latency_s, mb.frame_rate_hz, mb.stream_latency_s};
+                       mb.command_latency_s, mb.frame_rate_hz, mb.stream_latency_s, mb.rest_report_lead_s};
   for (size_t i = 0; i < std::size(fa); ++i) EXPECT_EQ(fa[i], fb[i]) << "mechanics field " << i;
   const ImagingModel& ia = sa.imaging;
   const ImagingModel& ib = sb.imaging;
@@ -418,6 +430,11 @@ void ExpectSamePlant(const Plant& a, const Plant& b) {
   EXPECT_EQ(ia.noise_sigma, ib.noise_sigma);
   EXPECT_EQ(ia.exposure_variation, ib.exposure_variation);
   EXPECT_EQ(ia.jpeg_quality, ib.jpeg_quality);
+  EXPECT_EQ(ia.response, ib.response);
+  EXPECT_EQ(ia.exposure, ib.exposure);
+  EXPECT_EQ(ia.contrast, ib.contrast);
+  EXPECT_EQ(ia.exposure_time_s, ib.exposure_time_s);
+  EXPECT_EQ(ia.autofocus_time_s, ib.autofocus_time_s);
 }
 
 TEST(PlantFile, FullRoundTripKeepsEveryValue) {

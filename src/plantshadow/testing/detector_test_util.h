@@ -1,4 +1,5 @@
-// Tests only: one detector with libapriltag's defaults (apriltag_detector.h),
+// Tests only: one detector with the detector's defaults (apriltag_detector.h:
+// tagStandard52h13, 1 error bit, the sRGB response of the virtual camera's frames),
 // created on first use and shared by the tests of an executable, since creating
 // one builds the family's code table.
 #pragma once

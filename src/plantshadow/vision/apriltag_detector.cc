@@ -37,8 +37,15 @@ int TileGridPx(double decimate) {
 
 // libapriltag's detections of an image whose pixel (0, 0) is pixel `offset` of
 // `grey`, in our types and pixel convention, appended to `out`.
+// How a frame is searched and refined.
+struct RegionSettings {
+  int min_white_black_diff = 20;
+  double min_edge_contrast = 10.0;  // grey levels, of the edge fit (edge_refinement.h)
+};
+
 void ConvertDetections(zarray_t* detections, const Eigen::Vector2d& offset, const cv::Mat& grey,
-                       const AprilTagDetectorOptions& options, std::vector<TagDetection>& out) {
+                       const AprilTagDetectorOptions& options, const std::array<float, 256>* to_linear,
+                       const RegionSettings& settings, std::vector<TagDetection>& out) {
   const Eigen::Vector2d shift_px = offset + Eigen::Vector2d::Constant(kPixelCentreShift);
   Eigen::Matrix3d shift = Eigen::Matrix3d::Identity();
   shift(0, 2) = shift_px.x();
@@ -63,7 +70,8 @@ void ConvertDetections(zarray_t* detections, const Eigen::Vector2d& offset, cons
     h = shift * h;
     d.homography = h / h(2, 2);
     // On the whole image, so a tag near a region's border is fitted as in a full-frame detection.
-    if (options.subpixel_edges && RefineQuadEdges(grey, det->family->width_at_border, d.corners)) {
+    if (options.subpixel_edges &&
+        RefineQuadEdges(grey, det->family->width_at_border, d.corners, settings.min_edge_contrast, to_linear)) {
       Eigen::Matrix<double, 2, 4> ideal, refined;
       ideal << -1, 1, 1, -1, 1, 1, -1, -1;
       for (int k = 0; k < 4; ++k) refined.col(k) = d.corners[static_cast<size_t>(k)];
@@ -74,7 +82,46 @@ void ConvertDetections(zarray_t* detections, const Eigen::Vector2d& offset, cons
   }
 }
 
+int ErrorBitsFor(const AprilTagDetectorOptions& options, const TagFamilyLayout& layout) {
+  return options.error_bits == kFamilyErrorBits ? DefaultErrorBits(layout) : options.error_bits;
+}
+
 }  // namespace
+
+int AdaptiveWhiteBlackDiff(const cv::Mat& grey, double decimate, int floor, int ceiling) {
+  PS_CHECK(grey.type() == CV_8UC1 && decimate >= 1.0 && floor <= ceiling, "AdaptiveWhiteBlackDiff preconditions");
+  // libapriltag's integer decimation samples every step-th pixel (1.5 averages; sampling is close enough here).
+  const int step = std::max(1, static_cast<int>(decimate));
+  const int tile = 4 * step;  // full-image pixels per tile
+  const int tw = grey.cols / tile, th = grey.rows / tile;
+  if (tw < 3 || th < 3) return ceiling;
+  cv::Mat1b lo(th, tw), hi(th, tw);
+  for (int ty = 0; ty < th; ++ty) {
+    for (int tx = 0; tx < tw; ++tx) {
+      unsigned char mn = 255, mx = 0;
+      for (int y = ty * tile; y < (ty + 1) * tile; y += step) {
+        const unsigned char* row = grey.ptr<unsigned char>(y);
+        for (int x = tx * tile; x < (tx + 1) * tile; x += step) {
+          mn = std::min(mn, row[x]);
+          mx = std::max(mx, row[x]);
+        }
+      }
+      lo(ty, tx) = mn;
+      hi(ty, tx) = mx;
+    }
+  }
+  cv::Mat1b lo3, hi3;
+  cv::erode(lo, lo3, cv::Mat());  // 3 x 3 minimum
+  cv::dilate(hi, hi3, cv::Mat());
+  std::vector<int> spans;
+  spans.reserve(static_cast<size_t>(tw * th));
+  for (int ty = 0; ty < th; ++ty) {
+    for (int tx = 0; tx < tw; ++tx) spans.push_back(hi3(ty, tx) - lo3(ty, tx));
+  }
+  const auto mid = spans.begin() + static_cast<std::ptrdiff_t>(spans.size() / 2);
+  std::nth_element(spans.begin(), mid, spans.end());
+  return std::clamp(static_cast<int>(std::ceil(1.5 * *mid)), floor, ceiling);
+}
 
 Status AprilTagDetectorOptions::Check() const {
   if (families.empty()) return MakeError(ErrorCode::kInvalidArgument, "detector options: no tag family given");
@@ -85,14 +132,15 @@ Status AprilTagDetectorOptions::Check() const {
     }
     auto layout = GetTagFamilyLayout(name);
     if (!layout.ok()) return layout.error().WithContext("detector options");
-    if (error_bits < 0 || error_bits > 3 || 2 * error_bits >= layout->min_hamming) {
+    const int bits = ErrorBitsFor(*this, *layout);
+    if (bits < 0 || bits > 3 || 2 * bits >= layout->min_hamming) {
       return MakeError(ErrorCode::kInvalidArgument,
                        "detector options: error_bits = " + std::to_string(error_bits) + " for family " + name +
                            " (expected 0..3 and at most " + std::to_string((layout->min_hamming - 1) / 2) +
                            ", half its minimum Hamming distance " + std::to_string(layout->min_hamming) + ")");
     }
     // Before the table is built: libapriltag's own size arithmetic overflows.
-    if (Status table = CheckDecodeTableSize(*layout, error_bits); !table.ok()) {
+    if (Status table = CheckDecodeTableSize(*layout, bits); !table.ok()) {
       return table.error().WithContext("detector options");
     }
   }
@@ -121,6 +169,12 @@ Status AprilTagDetectorOptions::Check() const {
                                                       std::to_string(min_white_black_diff) +
                                                       " (expected 0..255 grey levels)");
   }
+  if (min_white_black_diff_floor < 0 || min_white_black_diff_floor > min_white_black_diff) {
+    return MakeError(ErrorCode::kInvalidArgument, "detector options: min_white_black_diff_floor = " +
+                                                      std::to_string(min_white_black_diff_floor) +
+                                                      " (expected 0..min_white_black_diff)");
+  }
+  if (Status r = response.Check(); !r.ok()) return r.error().WithContext("detector options");
   return Status::Ok();
 }
 
@@ -143,6 +197,8 @@ Status DetectRequest::Check() const {
 struct AprilTagDetector::Impl {
   AprilTagDetectorOptions options;
   std::vector<TagFamily> families;  // must outlive `detector`
+  std::array<float, 256> to_linear{};  // options.response's decode table
+  bool linearise = false;              // response is not linear
   apriltag_detector_t* detector = nullptr;
   std::mutex mutex;
 
@@ -167,6 +223,8 @@ Result<AprilTagDetector> AprilTagDetector::Create(const AprilTagDetectorOptions&
   PS_RETURN_IF_ERROR(options.Check());
   auto impl = std::make_unique<Impl>();
   impl->options = options;
+  impl->to_linear = options.response.DecodeTable255();
+  impl->linearise = options.response.kind != CameraResponse::Kind::kLinear;
   for (const auto& name : options.families) {
     auto family = TagFamily::Create(name);
     if (!family.ok()) return family.error();
@@ -184,12 +242,12 @@ Result<AprilTagDetector> AprilTagDetector::Create(const AprilTagDetectorOptions&
   td->debug = false;
   for (auto& family : impl->families) {
     errno = 0;
-    apriltag_detector_add_family_bits(td, family.native(), options.error_bits);
+    const int bits = ErrorBitsFor(options, family.layout());
+    apriltag_detector_add_family_bits(td, family.native(), bits);
     if (family.native()->impl == nullptr) {
       // libapriltag leaves impl unset when calloc of the decode table fails.
       return MakeError(ErrorCode::kInternal, "out of memory building the decode table of family " +
-                                                 family.layout().name + " with " +
-                                                 std::to_string(options.error_bits) +
+                                                 family.layout().name + " with " + std::to_string(bits) +
                                                  " error bits; use fewer error bits");
     }
   }
@@ -240,11 +298,21 @@ Result<std::vector<TagDetection>> AprilTagDetector::Detect(const cv::Mat& image,
     }
   }
 
+  // One threshold for the whole frame, so a region sees the tiles a full-frame detection sees.
+  RegionSettings settings;
+  settings.min_white_black_diff = impl_->options.min_white_black_diff;
+  if (impl_->options.adaptive_threshold) {
+    settings.min_white_black_diff = AdaptiveWhiteBlackDiff(
+        grey, decimate, impl_->options.min_white_black_diff_floor, impl_->options.min_white_black_diff);
+  }
+  // The edge fit's contrast test follows the threshold (10 grey levels at 20, as before).
+  settings.min_edge_contrast = std::max(2.5, 0.5 * settings.min_white_black_diff);
   std::vector<TagDetection> out;
   {
     std::lock_guard<std::mutex> lock(impl_->mutex);
     apriltag_detector_t* td = impl_->detector;
     td->quad_decimate = static_cast<float>(decimate);
+    td->qtp.min_white_black_diff = settings.min_white_black_diff;
     for (const cv::Rect& region : regions) {
       // A view into the grey image (same stride): no copy.
       // libapriltag reads, never writes, the input image; its API is not const-correct.
@@ -256,7 +324,8 @@ Result<std::vector<TagDetection>> AprilTagDetector::Detect(const cv::Mat& image,
         return MakeError(ErrorCode::kInternal, "libapriltag detection failed (errno " + std::to_string(errno) + ")");
       }
       const size_t first_of_region = out.size();
-      ConvertDetections(detections, Eigen::Vector2d(region.x, region.y), grey, impl_->options, out);
+      ConvertDetections(detections, Eigen::Vector2d(region.x, region.y), grey, impl_->options,
+                        impl_->linearise ? &impl_->to_linear : nullptr, settings, out);
       apriltag_detections_destroy(detections);
       // The same tag from an earlier, overlapping region: keep the earlier one.
       if (regions.size() > 1) {

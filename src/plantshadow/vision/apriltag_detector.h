@@ -47,13 +47,18 @@
 // - Speed (bench/sim_benchmark, 1920x1080 frames of the scans on paper-line):
 //   the quad search's cost is dominated by connected components of sensor
 //   noise; min_white_black_diff (below) skips low-contrast tiles, which took
-//   full-frame detection from 38 ms to about 4 ms CPU without losing a tag.
+//   full-frame detection from 38 ms to about 4 ms CPU without losing a tag;
+//   adaptive_threshold (default) sets it per call and region from the frame's noise.
+// - Camera response: the sub-pixel edge fit samples the image through
+//   options.response's decode table (linear light); libapriltag's own quad
+//   search and decoding see the frame as it is.
 // - Threads: libapriltag's detector is not reentrant. Detect() holds a mutex,
 //   so calls from several threads are safe but run one at a time; inside one
 //   call libapriltag uses `nthreads` worker threads. Create one detector per
 //   process and reuse it: building the decode tables is the expensive part
 //   (tagStandard52h13: 1 error bit about 0.4 s and 141 MB; 2 bits 6.2 GB and
-//   26 s, which is why error_bits defaults to 1; see docs/DESIGN facts).
+//   26 s, which is why it gets 1 by default and tag36h11 2: DefaultErrorBits,
+//   vision/tag_family.h; see docs/DESIGN facts).
 // - Movable, not copyable.
 #pragma once
 
@@ -66,17 +71,23 @@
 #include <opencv2/core.hpp>
 
 #include "plantshadow/core/error.h"
+#include "plantshadow/vision/camera_response.h"
 
 namespace plantshadow {
+
+// error_bits value: each family's own default, DefaultErrorBits (vision/tag_family.h).
+inline constexpr int kFamilyErrorBits = -1;
 
 struct AprilTagDetectorOptions {
   std::vector<std::string> families = {"tagStandard52h13"};
   // Bit errors corrected per code (libapriltag's bits_corrected), 0..3 and at
-  // most (min_hamming - 1) / 2 of every family. Memory grows steeply with it;
-  // a decode table libapriltag cannot index or over 8.6 GB is refused
-  // (CheckDecodeTableSize, vision/tag_family.h: tagCircle49h12 and
+  // most (min_hamming - 1) / 2 of every family, or kFamilyErrorBits: per family
+  // the most, up to libapriltag's 2, whose decode table fits kDecodeTableBudgetBytes
+  // (tag36h11, tagStandard41h12: 2; tagStandard52h13: 1, its 2-bit table is 6.3 GB).
+  // Memory grows steeply with it; a decode table libapriltag cannot index or over
+  // 8.6 GB is refused (CheckDecodeTableSize, vision/tag_family.h: tagCircle49h12 and
   // tagCustom48h12 with 3 bits, tagStandard52h13 with 3).
-  int error_bits = 1;
+  int error_bits = kFamilyErrorBits;
   // Quad search on an image decimated by this factor (>= 1); edges are refined
   // on the full image when refine_edges is set.
   double quad_decimate = 2.0;
@@ -96,8 +107,20 @@ struct AprilTagDetectorOptions {
   // costs more time again, but finds the same tags). A printed tag's
   // black-white edge spans far more (no tag the scans see on paper-line is lost
   // even at 110; the test suite detects a tag of only 40 grey levels of
-  // contrast under noise). 0..255.
+  // contrast under noise). 0..255. With adaptive_threshold the ceiling of the threshold.
   int min_white_black_diff = 20;
+  // The threshold follows the frame's noise instead (AdaptiveWhiteBlackDiff below):
+  // 1.5 x the median over the quad-search image of the 3x3-tile grey-level span
+  // (flat areas, i.e. the noise), between min_white_black_diff_floor and
+  // min_white_black_diff. A fixed 20 loses every tag of <= 14 grey levels of
+  // contrast; on a clean frame this comes down to libapriltag's own 5 and finds
+  // them, on the virtual camera's noisy frames it stays near 20 and as fast.
+  bool adaptive_threshold = true;
+  int min_white_black_diff_floor = 5;
+  // The camera's response (vision/camera_response.h; a camera-profile setting):
+  // the sub-pixel edge fit runs on the linearised image. Default sRGB, what IP
+  // cameras deliver; linear for synthetic renderings in linear grey levels.
+  CameraResponse response = CameraResponse::Srgb();
   // Detections with a smaller decision margin are dropped (0 keeps all).
   double min_decision_margin = 0.0;
   // Our own sub-pixel edge fit after libapriltag's (vision/edge_refinement.h):
@@ -136,6 +159,13 @@ struct DetectRequest {
 
   Status Check() const;
 };
+
+// The adaptive threshold of a grey image (contract at adaptive_threshold): the
+// quad-search image is `grey` sampled every `decimate` pixels (as libapriltag's
+// integer decimation does), cut into 4 x 4 tiles; a tile's span is max - min over
+// its 3 x 3 tile neighbourhood; the result is ceil(1.5 x median span) clamped to
+// [floor, ceiling]. Images too small for one neighbourhood give the ceiling.
+int AdaptiveWhiteBlackDiff(const cv::Mat& grey, double decimate, int floor, int ceiling);
 
 class AprilTagDetector {
  public:

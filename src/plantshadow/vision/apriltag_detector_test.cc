@@ -7,7 +7,11 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <apriltag/tag36h11.h>
+
+#include "plantshadow/testing/independent_tag_render.h"
 #include "plantshadow/vision/synthetic_tag.h"
+#include "plantshadow/vision/tag_family.h"
 #include "plantshadow/vision/tag_image.h"
 
 namespace plantshadow {
@@ -18,6 +22,7 @@ const AprilTagDetector& Detector() {
   static AprilTagDetector* detector = [] {
     AprilTagDetectorOptions options;
     options.families = {"tagStandard52h13", "tag36h11"};
+    options.response = CameraResponse::Linear();  // the synthetic scenes are linear grey levels
     auto d = AprilTagDetector::Create(options);
     EXPECT_TRUE(d.ok()) << d.error().ToString();
     return new AprilTagDetector(std::move(d).value());
@@ -180,7 +185,7 @@ TEST(AprilTagDetectorTest, OptionsCheck) {
   AprilTagDetectorOptions o;
   EXPECT_TRUE(o.Check().ok());
   EXPECT_EQ(o.families, std::vector<std::string>{"tagStandard52h13"});
-  EXPECT_EQ(o.error_bits, 1);
+  EXPECT_EQ(o.error_bits, kFamilyErrorBits);  // per family: tagStandard52h13 gets 1
   auto bad = [](auto mutate) {
     AprilTagDetectorOptions x;
     mutate(x);
@@ -192,7 +197,10 @@ TEST(AprilTagDetectorTest, OptionsCheck) {
   EXPECT_NE(s.error().message.find("tagStandard52h13"), std::string::npos);  // lists known families
   EXPECT_FALSE(bad([](auto& x) { x.families = {}; }).ok());
   EXPECT_FALSE(bad([](auto& x) { x.families = {"tag36h11", "tag36h11"}; }).ok());
-  EXPECT_FALSE(bad([](auto& x) { x.error_bits = -1; }).ok());
+  EXPECT_FALSE(bad([](auto& x) { x.error_bits = -2; }).ok());
+  EXPECT_TRUE(bad([](auto& x) { x.error_bits = kFamilyErrorBits; }).ok());
+  EXPECT_FALSE(bad([](auto& x) { x.min_white_black_diff_floor = 21; }).ok());  // above the ceiling
+  EXPECT_FALSE(bad([](auto& x) { x.response = CameraResponse::Gamma(0.0); }).ok());
   EXPECT_FALSE(bad([](auto& x) { x.error_bits = 4; }).ok());
   EXPECT_FALSE(bad([](auto& x) { x.families = {"tag16h5"}; x.error_bits = 3; }).ok());  // h = 5
   EXPECT_FALSE(bad([](auto& x) { x.quad_decimate = 0.5; }).ok());
@@ -386,6 +394,122 @@ TEST_F(RegionsTest, BadRequestsAreRefused) {
     auto r = Detector().Detect(image_, DetectRequest{.quad_decimate = bad, .regions = {}});
     ASSERT_FALSE(r.ok()) << bad;
     EXPECT_NE(r.error().message.find("quad_decimate"), std::string::npos);
+  }
+}
+
+// Frames of the independent renderer (testing/independent_tag_render.h): one
+// tag36h11 tag each (a small decode table: cheap detectors), quads 50..110 px,
+// tilted up to 35 degrees, supersampled 8 x 8.
+struct IndependentFrames {
+  std::vector<independent::Rendered> frames;
+  std::vector<int> ids;
+};
+
+IndependentFrames RenderIndependent(independent::Imaging imaging, const independent::Lighting& lighting,
+                                    int count, std::uint64_t seed) {
+  apriltag_family_t* family = tag36h11_create();
+  IndependentFrames out;
+  std::mt19937_64 rng(seed);
+  independent::Pinhole cam;
+  cam.width = cam.height = 320;
+  cam.cx = cam.cy = 159.5;
+  imaging.supersampling = 8;
+  for (int i = 0; i < count; ++i) {
+    const int id = static_cast<int>(rng() % 587);
+    const independent::TagPose pose = independent::DrawPose(rng, cam, 8, 50.0 + 60.0 * (i % 5) / 4.0, 0.6);
+    out.frames.push_back(independent::RenderTag(family, id, pose, cam, lighting, imaging, rng()));
+    out.ids.push_back(id);
+  }
+  tag36h11_destroy(family);
+  return out;
+}
+
+AprilTagDetector Tag36h11Detector(const CameraResponse& response, bool adaptive) {
+  AprilTagDetectorOptions options;
+  options.families = {"tag36h11"};
+  options.error_bits = 0;
+  options.response = response;
+  options.adaptive_threshold = adaptive;
+  return AprilTagDetector::Create(options).value();
+}
+
+// Median over the frames of the worst corner error; -1 if a tag is missed.
+double MedianWorstCorner(const AprilTagDetector& detector, const IndependentFrames& f) {
+  std::vector<double> worst;
+  for (size_t i = 0; i < f.frames.size(); ++i) {
+    auto det = detector.Detect(f.frames[i].image);
+    if (!det.ok() || det->size() != 1 || det->front().id != f.ids[i]) return -1.0;
+    double w = 0.0;
+    for (size_t k = 0; k < 4; ++k) w = std::max(w, (det->front().corners[k] - f.frames[i].corners[k]).norm());
+    worst.push_back(w);
+  }
+  std::nth_element(worst.begin(), worst.begin() + static_cast<std::ptrdiff_t>(worst.size() / 2), worst.end());
+  return worst[worst.size() / 2];
+}
+
+// Gamma-encoded frames with 1 px of blur: an edge fit on the encoded grey
+// levels puts the corners outward; linearised with the camera's response it
+// does not (the issue measured 0.7 px and 0.03 px).
+TEST(AprilTagDetectorTest, LinearisingWithTheResponseRemovesTheGammaBiasOfBlurredCorners) {
+  independent::Imaging imaging;
+  imaging.response = independent::Response::kGamma22;
+  imaging.blur_sigma_px = 1.0;
+  const IndependentFrames frames = RenderIndependent(imaging, {}, 5, 21);
+  const AprilTagDetector linearised = Tag36h11Detector(CameraResponse::Gamma(2.2), true);
+  const AprilTagDetector encoded = Tag36h11Detector(CameraResponse::Linear(), true);
+  const double good = MedianWorstCorner(linearised, frames);
+  const double biased = MedianWorstCorner(encoded, frames);
+  EXPECT_GE(good, 0.0);
+  EXPECT_LT(good, 0.1);
+  EXPECT_GT(biased, 0.4);  // the bias the linearisation removes
+}
+
+// 10 grey levels of contrast on a clean frame: a fixed threshold of 20 loses the
+// tag, the adaptive one (down to libapriltag's 5 on a clean frame) finds it.
+TEST(AprilTagDetectorTest, AdaptiveThresholdFindsLowContrastTags) {
+  independent::Imaging imaging;
+  imaging.response = independent::Response::kGamma22;
+  imaging.blur_sigma_px = 1.0;
+  imaging.read_noise = 0.001;
+  imaging.shot_noise = 0.002;
+  independent::Lighting dim;
+  dim.background = independent::DecodeResponse(independent::Response::kGamma22, 128.0 / 255.0);
+  dim.paper = independent::DecodeResponse(independent::Response::kGamma22, 133.0 / 255.0);
+  dim.ink = independent::DecodeResponse(independent::Response::kGamma22, 123.0 / 255.0);
+  const IndependentFrames frames = RenderIndependent(imaging, dim, 3, 33);
+  const AprilTagDetector adaptive = Tag36h11Detector(CameraResponse::Gamma(2.2), true);
+  const AprilTagDetector fixed = Tag36h11Detector(CameraResponse::Gamma(2.2), false);
+  EXPECT_GE(MedianWorstCorner(adaptive, frames), 0.0) << "a low-contrast tag was missed";
+  EXPECT_LT(MedianWorstCorner(adaptive, frames), 0.3);
+  for (const independent::Rendered& f : frames.frames) EXPECT_TRUE(fixed.Detect(f.image)->empty());
+}
+
+TEST(AprilTagDetectorTest, AdaptiveThresholdFollowsTheNoise) {
+  cv::Mat flat(540, 960, CV_8UC1, cv::Scalar(120));
+  EXPECT_EQ(AdaptiveWhiteBlackDiff(flat, 2.0, 5, 20), 5);  // no noise: the floor
+  cv::Mat noisy = flat.clone();
+  AddNoise(noisy, 2.0, 9);
+  // 144 samples of sigma 2 span about 5 sigma = 10 levels: 1.5 x that is 15.
+  const int t = AdaptiveWhiteBlackDiff(noisy, 2.0, 5, 20);
+  EXPECT_GE(t, 13);
+  EXPECT_LE(t, 17);
+  cv::Mat very_noisy = flat.clone();
+  AddNoise(very_noisy, 8.0, 9);
+  EXPECT_EQ(AdaptiveWhiteBlackDiff(very_noisy, 2.0, 5, 20), 20);  // the ceiling
+  EXPECT_EQ(AdaptiveWhiteBlackDiff(cv::Mat(20, 20, CV_8UC1, cv::Scalar(0)), 2.0, 5, 20), 20);  // too small
+}
+
+TEST(AprilTagDetectorTest, ErrorBitsPerFamilyFitTheMemoryBudget) {
+  EXPECT_EQ(DefaultErrorBits(GetTagFamilyLayout("tagStandard52h13").value()), 1);
+  EXPECT_EQ(DefaultErrorBits(GetTagFamilyLayout("tag36h11").value()), 2);
+  EXPECT_EQ(DefaultErrorBits(GetTagFamilyLayout("tagStandard41h12").value()), 2);
+  EXPECT_EQ(DefaultErrorBits(GetTagFamilyLayout("tagCircle49h12").value()), 1);
+  EXPECT_EQ(DefaultErrorBits(GetTagFamilyLayout("tag16h5").value()), 2);  // h = 5 allows 2
+  for (const std::string& name : TagFamilyNames()) {
+    const TagFamilyLayout layout = GetTagFamilyLayout(name).value();
+    const int bits = DefaultErrorBits(layout);
+    EXPECT_LE(DecodeTableEntries(layout, bits) * kDecodeTableEntryBytes, kDecodeTableBudgetBytes) << name;
+    EXPECT_LT(2 * bits, layout.min_hamming) << name;
   }
 }
 

@@ -11,16 +11,27 @@
 namespace plantshadow {
 namespace {
 
-// Bilinear grey value at (x, y), integer pixel centres; false outside.
-bool Sample(const cv::Mat& grey, double x, double y, double* value) {
+// Bilinear value at (x, y), integer pixel centres, of the codes mapped through
+// `lut` (the identity for the frame's own grey levels); false outside.
+bool Sample(const cv::Mat& grey, const std::array<float, 256>& lut, double x, double y, double* value) {
   const double fx = std::floor(x), fy = std::floor(y);
   const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
   if (x0 < 0 || y0 < 0 || x0 + 1 >= grey.cols || y0 + 1 >= grey.rows) return false;
   const double ax = x - fx, ay = y - fy;
   const unsigned char* r0 = grey.ptr<unsigned char>(y0);
   const unsigned char* r1 = grey.ptr<unsigned char>(y0 + 1);
-  *value = (1 - ay) * ((1 - ax) * r0[x0] + ax * r0[x0 + 1]) + ay * ((1 - ax) * r1[x0] + ax * r1[x0 + 1]);
+  *value = (1 - ay) * ((1 - ax) * lut[r0[x0]] + ax * lut[r0[x0 + 1]]) +
+           ay * ((1 - ax) * lut[r1[x0]] + ax * lut[r1[x0 + 1]]);
   return true;
+}
+
+const std::array<float, 256>& IdentityLut() {
+  static const std::array<float, 256> lut = [] {
+    std::array<float, 256> l{};
+    for (size_t i = 0; i < l.size(); ++i) l[i] = static_cast<float>(i);
+    return l;
+  }();
+  return lut;
 }
 
 struct Line {
@@ -28,8 +39,9 @@ struct Line {
   Eigen::Vector2d direction;  // unit
 };
 
-bool FitEdge(const cv::Mat& grey, const Eigen::Vector2d& p0, const Eigen::Vector2d& p1, double cell_px,
-             double min_contrast, Line* line) {
+bool FitEdge(const cv::Mat& grey, const std::array<float, 256>& lut, const Eigen::Vector2d& p0,
+             const Eigen::Vector2d& p1, double cell_px, double min_contrast, Line* line) {
+  const std::array<float, 256>& codes = IdentityLut();
   const Eigen::Vector2d d = (p1 - p0).normalized();
   const Eigen::Vector2d n(-d.y(), d.x());
   const double length = (p1 - p0).norm();
@@ -45,10 +57,13 @@ bool FitEdge(const cv::Mat& grey, const Eigen::Vector2d& p0, const Eigen::Vector
     bool inside = true;
     for (int j = -half; j <= half && inside; ++j) {
       const Eigen::Vector2d s = q + (j * step) * n;
-      inside = Sample(grey, s.x(), s.y(), &profile[static_cast<size_t>(j + half)]);
+      inside = Sample(grey, lut, s.x(), s.y(), &profile[static_cast<size_t>(j + half)]);
     }
     if (!inside) continue;
-    if (std::abs(profile.back() - profile.front()) < min_contrast) continue;
+    double first = 0.0, last = 0.0;
+    const Eigen::Vector2d s0 = q - (half * step) * n, s1 = q + (half * step) * n;
+    if (!Sample(grey, codes, s0.x(), s0.y(), &first) || !Sample(grey, codes, s1.x(), s1.y(), &last)) continue;
+    if (std::abs(last - first) < min_contrast) continue;
     double weight = 0, moment = 0;
     for (int j = -half; j < half; ++j) {
       const double g = std::abs(profile[static_cast<size_t>(j + half + 1)] - profile[static_cast<size_t>(j + half)]);
@@ -84,7 +99,8 @@ bool Intersect(const Line& a, const Line& b, Eigen::Vector2d* x) {
 }  // namespace
 
 bool RefineQuadEdges(const cv::Mat& grey, int cells_across, std::array<Eigen::Vector2d, 4>& corners,
-                     double min_contrast) {
+                     double min_contrast, const std::array<float, 256>* to_linear) {
+  const std::array<float, 256>& lut = to_linear != nullptr ? *to_linear : IdentityLut();
   PS_CHECK(grey.type() == CV_8UC1, "RefineQuadEdges needs an 8-bit grey image");
   PS_CHECK(cells_across > 0, "cells_across must be positive");
   std::array<Eigen::Vector2d, 4> current = corners;
@@ -94,7 +110,7 @@ bool RefineQuadEdges(const cv::Mat& grey, int cells_across, std::array<Eigen::Ve
       const Eigen::Vector2d& p0 = current[k];
       const Eigen::Vector2d& p1 = current[(k + 1) % 4];
       const double cell_px = (p1 - p0).norm() / cells_across;
-      if (!FitEdge(grey, p0, p1, cell_px, min_contrast, &lines[k])) return false;
+      if (!FitEdge(grey, lut, p0, p1, cell_px, min_contrast, &lines[k])) return false;
     }
     std::array<Eigen::Vector2d, 4> next;
     for (size_t k = 0; k < 4; ++k) {

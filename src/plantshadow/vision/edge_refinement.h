@@ -13,6 +13,13 @@
 // apriltag_detector_test against anti-aliased renderings). Pixel convention:
 // integer pixel centres, as everywhere in plantshadow.
 //
+// With `to_linear` (256 values, the linear light of each code scaled to 0..255;
+// CameraResponse::DecodeTable255) the profiles are sampled in linear light: blur
+// mixes light linearly, so only there is a blurred step symmetric about the edge
+// and the centroid unbiased (on gamma-encoded frames a dark quad's corners move
+// outward: 0.7 px at 1 px blur; bench/vision_benchmark). The contrast test stays
+// on the frame's own grey levels.
+//
 // Returns false (corners unchanged) when an edge has too few points with
 // contrast (>= min_contrast grey levels) or two lines are near parallel.
 // Preconditions: grey is CV_8UC1; cells_across > 0 (the quad's width in cells).
@@ -26,6 +33,6 @@
 namespace plantshadow {
 
 bool RefineQuadEdges(const cv::Mat& grey, int cells_across, std::array<Eigen::Vector2d, 4>& corners,
-                     double min_contrast = 10.0);
+                     double min_contrast = 10.0, const std::array<float, 256>* to_linear = nullptr);
 
 }  // namespace plantshadow

@@ -147,4 +147,14 @@ Status CheckDecodeTableSize(const TagFamilyLayout& layout, int error_bits) {
   return Status::Ok();
 }
 
+int DefaultErrorBits(const TagFamilyLayout& layout) {
+  for (int bits = 2; bits > 0; --bits) {
+    if (2 * bits < layout.min_hamming &&
+        DecodeTableEntries(layout, bits) * kDecodeTableEntryBytes <= kDecodeTableBudgetBytes) {
+      return bits;
+    }
+  }
+  return 0;
+}
+
 }  // namespace plantshadow

@@ -101,4 +101,16 @@ inline constexpr std::uint64_t kDecodeTableEntryBytes = 16;
 // Ok, or a kInvalidArgument error naming the family, the bits and the size.
 Status CheckDecodeTableSize(const TagFamilyLayout& layout, int error_bits);
 
+// The decode table a family gets by default: well inside the 400 MB peak-memory
+// floor of a capture (render + detect + scans: about 110 MB besides the table).
+inline constexpr std::uint64_t kDecodeTableBudgetBytes = 200ULL << 20;
+
+// The error bits a family is detected with by default: the most, up to
+// libapriltag's own default of 2, that the family's Hamming distance allows
+// (2 b < min_hamming) and whose decode table fits kDecodeTableBudgetBytes.
+// libapriltag 3.3: tag16h5, tag25h9, tag36h10, tag36h11, tagCircle21h7,
+// tagStandard41h12 get 2 (tagStandard41h12: 171 MB); tagStandard52h13 (2 bits:
+// 6.3 GB), tagCircle49h12 (7.6 GB) and tagCustom48h12 (4.7 GB) get 1.
+int DefaultErrorBits(const TagFamilyLayout& layout);
+
 }  // namespace plantshadow

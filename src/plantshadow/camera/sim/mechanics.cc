@@ -65,6 +65,7 @@ Status CheckMechanicsModel(const MechanicsModel& m) {
   PS_RETURN_IF_ERROR(NonNegative(m.command_latency_s, "command_latency_s"));
   PS_RETURN_IF_ERROR(Positive(m.frame_rate_hz, "frame_rate_hz"));
   PS_RETURN_IF_ERROR(NonNegative(m.stream_latency_s, "stream_latency_s"));
+  PS_RETURN_IF_ERROR(NonNegative(m.rest_report_lead_s, "rest_report_lead_s"));
   return Status::Ok();
 }
 
@@ -84,6 +85,17 @@ double TrapezoidalMoveTime(double d, double v, double a) {
   PS_CHECK(d >= 0.0 && v > 0.0 && a > 0.0, "distance >= 0, speed and acceleration > 0");
   if (d >= v * v / a) return d / v + v / a;
   return 2.0 * std::sqrt(d / a);
+}
+
+double TrapezoidalProgress(double d, double v, double a, double tau) {
+  PS_CHECK(d >= 0.0 && v > 0.0 && a > 0.0, "distance >= 0, speed and acceleration > 0");
+  const double total = TrapezoidalMoveTime(d, v, a);
+  if (tau <= 0.0) return 0.0;
+  if (tau >= total) return d;
+  const double t_acc = d >= v * v / a ? v / a : 0.5 * total;  // end of the acceleration
+  if (tau <= t_acc) return 0.5 * a * tau * tau;
+  if (tau >= total - t_acc) return d - 0.5 * a * (total - tau) * (total - tau);
+  return 0.5 * a * t_acc * t_acc + v * (tau - t_acc);  // cruise
 }
 
 double Eq23TrueTiltDeg(const MechanicsModel& m, double set_tilt_deg) {

@@ -55,6 +55,9 @@ double AxisSpeedDegPerS(const MechanicsModel& model, double speed_fraction);
 double RepeatabilityRangeDeg(const MechanicsModel& model, double speed_fraction);
 // Trapezoidal move time, seconds, for `distance_deg` >= 0.
 double TrapezoidalMoveTime(double distance_deg, double speed_deg_s, double acceleration_deg_s2);
+// Distance covered (deg) `tau` seconds into that move: a tau^2 / 2 while
+// accelerating, then v per second, then D - a (T - tau)^2 / 2; 0 before, D after.
+double TrapezoidalProgress(double distance_deg, double speed_deg_s, double acceleration_deg_s2, double tau_s);
 // Eq. 23: the true tilt (deg) for a set tilt (deg).
 double Eq23TrueTiltDeg(const MechanicsModel& model, double set_tilt_deg);
 

@@ -162,3 +162,32 @@ TEST(MechanicsTest, ModelCheckNamesTheField) {
 
 }  // namespace
 }  // namespace plantshadow
+
+namespace plantshadow {
+namespace {
+
+TEST(MechanicsProgressTest, TrapezoidalProgressIntegratesTheSpeedProfile) {
+  for (const double d : {0.0, 0.05, 1.0, 90.0}) {  // triangular and trapezoidal profiles
+    const double v = 150.0, a = 300.0;
+    const double total = TrapezoidalMoveTime(d, v, a);
+    EXPECT_EQ(TrapezoidalProgress(d, v, a, -1.0), 0.0);
+    EXPECT_DOUBLE_EQ(TrapezoidalProgress(d, v, a, total + 1.0), d);
+    // Numerically: the speed never exceeds v, the acceleration never exceeds a, and
+    // the curve is continuous and symmetric (half the way at half the time).
+    EXPECT_NEAR(TrapezoidalProgress(d, v, a, 0.5 * total), 0.5 * d, 1e-9 * (1 + d));
+    const double dt = total / 2000.0;
+    double last_s = 0.0, last_speed = 0.0;
+    for (int i = 1; i <= 2000 && d > 0; ++i) {
+      const double s = TrapezoidalProgress(d, v, a, i * dt);
+      const double speed = (s - last_s) / dt;
+      EXPECT_LE(speed, v * (1 + 1e-6)) << d << " at " << i * dt;
+      EXPECT_GE(speed, -1e-9);
+      EXPECT_LE(std::abs(speed - last_speed), a * dt * 1.01 + 1e-9) << d << " at " << i * dt;
+      last_s = s;
+      last_speed = speed;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace plantshadow

@@ -9,6 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "plantshadow/vision/camera_response.h"
+
 namespace plantshadow {
 
 namespace {
@@ -16,6 +18,10 @@ namespace {
 constexpr double kNearZ = 0.01;     // metres: clip plane of the rasteriser
 constexpr float kTagBlack = 22.0f;  // grey levels of the printed tag under full light
 constexpr float kTagWhite = 218.0f;
+// Steps per linear grey level of the encoding table (its error < 0.02 grey levels).
+constexpr int kEncodeSteps = 16;
+// Below this length (pixels) a motion blur is left out.
+constexpr double kMinMotionBlurPx = 0.05;
 
 std::uint64_t SplitMix64(std::uint64_t x) {
   x += 0x9e3779b97f4a7c15ull;
@@ -381,6 +387,25 @@ void DrawTagRow(const RasterTag& rt, const ViewGeometry& g, int v, int n_sub, fl
   }
 }
 
+// A box blur along `motion` (pixels, start to end of the exposure): the kernel is
+// the segment sampled finely, each sample splatted bilinearly, normalised.
+void ApplyMotionBlur(cv::Mat1f& image, const Eigen::Vector2d& motion) {
+  const int half = static_cast<int>(std::ceil(0.5 * std::max(std::abs(motion.x()), std::abs(motion.y())))) + 1;
+  cv::Mat1f kernel(2 * half + 1, 2 * half + 1, 0.0f);
+  const int samples = std::max(8, static_cast<int>(std::ceil(16.0 * motion.norm())));
+  for (int i = 0; i < samples; ++i) {
+    const Eigen::Vector2d p = Eigen::Vector2d::Constant(half) + ((i + 0.5) / samples - 0.5) * motion;
+    const int x0 = static_cast<int>(std::floor(p.x())), y0 = static_cast<int>(std::floor(p.y()));
+    const double fx = p.x() - x0, fy = p.y() - y0;
+    kernel(y0, x0) += static_cast<float>((1 - fx) * (1 - fy));
+    kernel(y0, x0 + 1) += static_cast<float>(fx * (1 - fy));
+    kernel(y0 + 1, x0) += static_cast<float>((1 - fx) * fy);
+    kernel(y0 + 1, x0 + 1) += static_cast<float>(fx * fy);
+  }
+  kernel /= static_cast<float>(cv::sum(kernel)[0]);
+  cv::filter2D(image, image, -1, kernel, cv::Point(-1, -1), 0, cv::BORDER_REFLECT);
+}
+
 }  // namespace
 
 Status CheckImagingModel(const ImagingModel& m) {
@@ -398,6 +423,11 @@ Status CheckImagingModel(const ImagingModel& m) {
   if (!(m.noise_sigma >= 0.0 && m.noise_sigma <= 50.0)) return bad("noise_sigma", "0..50 grey levels");
   if (!(m.exposure_variation >= 0.0 && m.exposure_variation < 0.5)) return bad("exposure_variation", "0 <= e < 0.5");
   if (m.jpeg_quality < 1 || m.jpeg_quality > 100) return bad("jpeg_quality", "1..100");
+  if (Result<CameraResponse> r = ParseCameraResponse(m.response); !r.ok()) return bad("response", r.error().message);
+  if (!(m.exposure >= 0.05 && m.exposure <= 20.0)) return bad("exposure", "0.05..20 (a gain on the scene's light)");
+  if (!(m.contrast > 0.0 && m.contrast <= 1.0)) return bad("contrast", "0 < contrast <= 1");
+  if (!(m.exposure_time_s >= 0.0 && m.exposure_time_s <= 1.0)) return bad("exposure_time_s", "0..1 seconds");
+  if (!(m.autofocus_time_s >= 0.0 && m.autofocus_time_s <= 10.0)) return bad("autofocus_time_s", "0..10 seconds");
   return Status::Ok();
 }
 
@@ -412,6 +442,13 @@ SceneRenderer::SceneRenderer(Scene scene, const ImagingModel& imaging, unsigned 
     : scene_(std::move(scene)), imaging_(imaging), seed_(seed), options_(options) {
   PS_CHECK(CheckImagingModel(imaging_).ok(), "imaging model must pass CheckImagingModel()");
   PS_CHECK(options_.Check().ok(), "renderer options must pass Check()");
+  const CameraResponse response = ParseCameraResponse(imaging_.response).value();
+  if (response.kind != CameraResponse::Kind::kLinear) {
+    encode_lut_.resize(255 * kEncodeSteps + 2);
+    for (size_t i = 0; i < encode_lut_.size(); ++i) {
+      encode_lut_[i] = static_cast<float>(255.0 * response.Encode(static_cast<double>(i) / (255.0 * kEncodeSteps)));
+    }
+  }
 }
 
 cv::Mat SceneRenderer::Render(const RenderView& view) const {
@@ -457,11 +494,17 @@ cv::Mat SceneRenderer::Render(const RenderView& view) const {
   } else {
     shade.copyTo(blurred);
   }
+  if (view.motion_blur_px.norm() >= kMinMotionBlurPx) ApplyMotionBlur(blurred, view.motion_blur_px);
   const std::uint64_t frame_key = SplitMix64(SplitMix64(seed_) ^ SplitMix64(view.frame_index + 0x51ull));
   std::mt19937_64 frame_rng(frame_key);
   std::uniform_real_distribution<double> gain_dist(1.0 - imaging_.exposure_variation,
                                                    1.0 + imaging_.exposure_variation);
-  const float gain = static_cast<float>(gain_dist(frame_rng));
+  const float gain = static_cast<float>(gain_dist(frame_rng) * imaging_.exposure);
+  const auto contrast = static_cast<float>(imaging_.contrast);
+  const auto veil = static_cast<float>((1.0 - imaging_.contrast) * 127.5);
+  const bool encode = !encode_lut_.empty();
+  const float* lut = encode_lut_.data();
+  const auto lut_last = static_cast<float>(encode_lut_.size() > 0 ? encode_lut_.size() - 2 : 0);
   // Irwin-Hall: the sum of four U(0, 1) (here four 16-bit uniforms of one
   // 64-bit draw) has mean 2 and variance 1/3.
   const float noise_scale = static_cast<float>(imaging_.noise_sigma * std::sqrt(3.0)) / 65536.0f;
@@ -477,7 +520,14 @@ cv::Mat SceneRenderer::Render(const RenderView& view) const {
             const float sum = static_cast<float>(state & 0xffffu) + static_cast<float>((state >> 16) & 0xffffu) +
                               static_cast<float>((state >> 32) & 0xffffu) + static_cast<float>(state >> 48);
             const float noise = (sum - 2.0f * 65536.0f) * noise_scale;
-            o[u] = cv::saturate_cast<unsigned char>(gain * in[u] + noise);
+            float light = gain * (contrast * in[u] + veil);
+            if (encode) {
+              // Clipped at full scale, then the response (linear interpolation in the table).
+              const float x = std::clamp(light * kEncodeSteps, 0.0f, lut_last);
+              const auto i = static_cast<std::size_t>(x);
+              light = lut[i] + (x - static_cast<float>(i)) * (lut[i + 1] - lut[i]);
+            }
+            o[u] = cv::saturate_cast<unsigned char>(light + noise);
           }
         }
       },

@@ -15,11 +15,18 @@
 //      that cell's value, the others are supersampled n x n (RendererOptions), so edges
 //      are anti-aliased and corners sub-pixel true. Depth-tested against the z-buffer
 //      (tolerance 3 mm + 0.2 % of depth, so a mark lying on its facility's top wins).
-//   4. imaging (RendererOptions::imaging): Gaussian defocus blur (sigma =
-//      ImagingModel::defocus_blur_px, constant over zoom), a per-frame gain drawn
-//      uniformly from 1 +- exposure_variation, sensor noise (sigma noise_sigma grey
-//      levels; an Irwin-Hall sum of four uniforms per pixel, close to Gaussian), then
-//      JPEG at jpeg_quality (cv::imencode / imdecode) as the MJPEG stream gives it.
+//   4. imaging (RendererOptions::imaging), on the scene's LINEAR light (grey levels
+//      0..255 = 0..1 of full scale): Gaussian defocus blur (sigma =
+//      ImagingModel::defocus_blur_px, constant over zoom); the motion blur of
+//      RenderView::motion_blur_px (a box along that vector, for a frame exposed
+//      while the head moves); the lighting contrast c (light' = c light + (1 - c) 127.5);
+//      exposure x a per-frame gain drawn uniformly from 1 +- exposure_variation,
+//      clipped at full scale (over-exposure); the camera response (srgb, gamma or
+//      linear; vision/camera_response.h) to 8 bits; sensor noise on the encoded
+//      levels (sigma noise_sigma grey levels; an Irwin-Hall sum of four uniforms per
+//      pixel, close to Gaussian); then JPEG at jpeg_quality (cv::imencode /
+//      imdecode) as the MJPEG stream gives it. With response linear, contrast 1,
+//      exposure 1 and no motion this is the earlier linear camera, bit for bit.
 // The image is 8-bit grey (one channel; Frame allows it). Everything random is
 // seeded by (seed, frame_index): the same pair gives the same image, bit for bit,
 // whatever the thread count.
@@ -52,6 +59,8 @@
 
 namespace plantshadow {
 
+// Also checks the new fields: response parses (vision/camera_response.h),
+// exposure 0.05..20, contrast (0, 1], exposure_time_s 0..1, autofocus_time_s 0..10.
 Status CheckImagingModel(const ImagingModel& imaging);
 
 struct RendererOptions {
@@ -65,6 +74,8 @@ struct RenderView {
   Eigen::Matrix3d camera_from_view = Eigen::Matrix3d::Identity();  // the TRUE optical frame
   Intrinsics intrinsics;
   std::uint64_t frame_index = 0;
+  // Image motion during the exposure (pixels, start to end); zero for a still camera.
+  Eigen::Vector2d motion_blur_px = Eigen::Vector2d::Zero();
 };
 
 struct TagTruth {
@@ -97,6 +108,7 @@ class SceneRenderer {
   ImagingModel imaging_;
   unsigned seed_;
   RendererOptions options_;
+  std::vector<float> encode_lut_;  // linear 0..255 in kEncodeSteps per level -> encoded 0..255
 };
 
 }  // namespace plantshadow

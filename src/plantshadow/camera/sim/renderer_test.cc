@@ -4,12 +4,14 @@
 #include <map>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "plantshadow/camera/sim/scene.h"
 #include "plantshadow/camera/sim/sim_intrinsics.h"
 #include "plantshadow/testing/sim_test_plant.h"
 #include "plantshadow/core/units.h"
 #include "plantshadow/vision/apriltag_detector.h"
+#include "plantshadow/vision/camera_response.h"
 
 namespace plantshadow {
 namespace {
@@ -199,6 +201,117 @@ TEST(RendererTest, SameSeedAndFrameGiveTheSameImage) {
   EXPECT_LT(stddev[0], 12.0);
 }
 
+// A still image of tag 0 without noise, gain scatter or blur, JPEG near-lossless.
+struct CleanView {
+  Plant plant = TestPlant();
+  RenderView view;
+  CleanView() {
+    ImagingModel& im = plant.simulation->imaging;
+    im.noise_sigma = 0.0;
+    im.exposure_variation = 0.0;
+    im.defocus_blur_px = 0.0;
+    im.jpeg_quality = 100;
+    im.response = "linear";
+    view = ViewAt(plant, AimAt(plant, {13.0, 7.5, 0.0}), 4000.0);
+  }
+  cv::Mat Render() const { return MakeRenderer(plant).Render(view); }
+};
+
+TEST(RendererTest, ResponseExposureAndContrastActOnLinearLight) {
+  CleanView clean;
+  const cv::Mat linear = clean.Render();
+  const cv::Mat ideal = MakeRenderer(clean.plant, RendererOptions{4, false}).Render(clean.view);
+  clean.plant.simulation->imaging.response = "srgb";
+  const cv::Mat srgb = clean.Render();
+  clean.plant.simulation->imaging.response = "gamma 2.2";
+  clean.plant.simulation->imaging.contrast = 0.1;
+  const cv::Mat low = clean.Render();
+  clean.plant.simulation->imaging.response = "linear";
+  clean.plant.simulation->imaging.contrast = 1.0;
+  clean.plant.simulation->imaging.exposure = 2.0;
+  const cv::Mat over = clean.Render();
+  int checked = 0, clipped = 0;
+  for (int v = 0; v < ideal.rows; v += 7) {
+    for (int u = 0; u < ideal.cols; u += 7) {
+      const double l = ideal.at<unsigned char>(v, u);
+      // Only where the ideal image is flat (JPEG and the 8-bit ideal are exact there).
+      bool flat = true;
+      for (int dv = -4; dv <= 4 && flat; ++dv)
+        for (int du = -4; du <= 4 && flat; ++du) {
+          const int uu = std::clamp(u + du, 0, ideal.cols - 1), vv = std::clamp(v + dv, 0, ideal.rows - 1);
+          flat = ideal.at<unsigned char>(vv, uu) == l;
+        }
+      if (!flat) continue;
+      ++checked;
+      EXPECT_NEAR(linear.at<unsigned char>(v, u), l, 1.5);
+      const double srgb_expected = 255.0 * CameraResponse::Srgb().Encode(l / 255.0);
+      EXPECT_NEAR(srgb.at<unsigned char>(v, u), srgb_expected, 1.5) << "linear " << l;
+      const double low_expected = 255.0 * CameraResponse::Gamma(2.2).Encode((0.1 * l + 0.9 * 127.5) / 255.0);
+      EXPECT_NEAR(low.at<unsigned char>(v, u), low_expected, 1.5) << "linear " << l;
+      EXPECT_NEAR(over.at<unsigned char>(v, u), std::min(255.0, 2.0 * l), 1.5);
+      clipped += 2.0 * l > 255.0;
+    }
+  }
+  EXPECT_GT(checked, 2000);
+  EXPECT_GT(clipped, 20);  // the tag's white cells (218) clip at exposure 2
+}
+
+TEST(RendererTest, MotionBlurIsABoxAlongTheMotion) {
+  CleanView clean;
+  const cv::Mat still = clean.Render();
+  RenderView moving = clean.view;
+  moving.motion_blur_px = Eigen::Vector2d(8.0, 0.0);
+  const cv::Mat smeared = MakeRenderer(clean.plant).Render(moving);
+  // The same box applied to the still image: 9 taps, the two ends halved.
+  cv::Mat1f kernel(1, 9, 1.0f);
+  kernel(0, 0) = kernel(0, 8) = 0.5f;
+  kernel /= 8.0f;
+  cv::Mat still_f, expected, smeared_f;
+  still.convertTo(still_f, CV_32F);
+  cv::filter2D(still_f, expected, -1, kernel, cv::Point(-1, -1), 0, cv::BORDER_REFLECT);
+  smeared.convertTo(smeared_f, CV_32F);
+  // Around tag 0 (JPEG at quality 100 still rounds by about 0.3 levels elsewhere).
+  Eigen::Vector2d c(959.5, 539.5);  // tag 0, aimed at
+  for (const TagTruth& t : MakeRenderer(clean.plant).Truth(clean.view))
+    if (t.tag_id == 0) c = t.centre;
+  const cv::Rect around(static_cast<int>(c.x()) - 150, static_cast<int>(c.y()) - 150, 300, 300);
+  const double model_error = cv::norm(expected(around), smeared_f(around), cv::NORM_L1) / around.area();
+  const double smear = cv::norm(still_f(around), smeared_f(around), cv::NORM_L1) / around.area();
+  EXPECT_LT(model_error, 0.6);
+  EXPECT_GT(smear, 10.0 * model_error);  // and it does smear
+}
+
+// The virtual camera draws the plant file's family, and a detector of that family
+// (its default error bits: 2 for tag36h11 and tagStandard41h12) finds the tags at
+// their true corners, as the tagStandard52h13 default does (what capture relies on).
+TEST(RendererTest, EveryFamilyIsDrawnAndFoundAtItsTrueCorners) {
+  for (const std::string family : {"tag36h11", "tagStandard41h12", "tagStandard52h13"}) {
+    Plant plant = TestPlant();
+    plant.markers.family = family;
+    const SceneRenderer renderer = MakeRenderer(plant);
+    AprilTagDetectorOptions options;
+    options.families = {family};
+    options.response = ParseCameraResponse(plant.simulation->imaging.response).value();
+    const AprilTagDetector detector = AprilTagDetector::Create(options).value();
+    int checked = 0;
+    for (const int aimed : {0, 1, 10}) {
+      const RenderView view = ViewAt(plant, AimAt(plant, TagById(renderer, aimed).plant_from_tag.translation), 3000.0);
+      const std::vector<TagDetection> found = detector.Detect(renderer.Render(view)).value();
+      for (const TagTruth& t : renderer.Truth(view)) {
+        if (!t.fully_visible || t.min_edge_px < 50.0) continue;
+        const TagDetection* d = nullptr;
+        for (const TagDetection& x : found)
+          if (x.id == t.tag_id) d = &x;
+        ASSERT_NE(d, nullptr) << family << " tag " << t.tag_id;
+        EXPECT_EQ(d->family, family);
+        for (size_t k = 0; k < 4; ++k) EXPECT_LT((d->corners[k] - t.corners[k]).norm(), 0.3) << family;
+        ++checked;
+      }
+    }
+    EXPECT_GE(checked, 3) << family;
+  }
+}
+
 TEST(RendererTest, BadSceneInputIsATypedError) {
   Plant plant = TestPlant();
   plant.simulation->plant_from_facility.erase("F1");
@@ -213,6 +326,17 @@ TEST(RendererTest, BadSceneInputIsATypedError) {
   EXPECT_EQ(BuildScene(plant).error().code, ErrorCode::kInvalidArgument);
   ImagingModel imaging;
   imaging.jpeg_quality = 0;
+  EXPECT_FALSE(CheckImagingModel(imaging).ok());
+  imaging = ImagingModel{};
+  imaging.response = "gamma";
+  const Status bad_response = CheckImagingModel(imaging);
+  ASSERT_FALSE(bad_response.ok());
+  EXPECT_NE(bad_response.error().message.find("simulation.imaging.response"), std::string::npos);
+  imaging = ImagingModel{};
+  imaging.contrast = 0.0;
+  EXPECT_FALSE(CheckImagingModel(imaging).ok());
+  imaging = ImagingModel{};
+  imaging.exposure = 0.0;
   EXPECT_FALSE(CheckImagingModel(imaging).ok());
 }
 

@@ -45,12 +45,37 @@ SimPtzCamera::SimPtzCamera(std::string plant_name, Scene scene, const Simulation
 Status SimPtzCamera::MoveAbsolute(const PtzPosition& target, double speed) {
   const MechanicsModel& m = sim_.mechanics;
   clock_.SleepFor(m.command_latency_s);
+  const PtzPosition before = mechanics_.Reported();
   const Result<double> duration = mechanics_.Move(target, speed);
   if (!duration.ok()) return duration.error();
+  const PtzPosition after = mechanics_.Reported();
   const double start = std::max(clock_.Now(), motion_end_time_);
   motion_end_time_ = start + *duration;
-  rest_time_ = motion_end_time_ + m.settle_time_s;
+  rest_time_ = std::max(start, motion_end_time_ + m.settle_time_s - m.rest_report_lead_s);
+  if (after.zoom != before.zoom) rest_time_ += sim_.imaging.autofocus_time_s;
+  last_motion_.start = start;
+  last_motion_.pan_deg = RadToDeg(WrapAngle(after.pan - before.pan));
+  last_motion_.tilt_deg = RadToDeg(after.tilt - before.tilt);
+  last_motion_.speed_deg_s = AxisSpeedDegPerS(m, speed);
   return Status::Ok();
+}
+
+Eigen::Vector2d SimPtzCamera::RemainingMotionDeg(double t) const {
+  const double a = sim_.mechanics.acceleration_deg_s2, v = last_motion_.speed_deg_s;
+  const double tau = t - last_motion_.start;
+  auto remaining = [&](double d) {
+    return std::copysign(std::abs(d) - TrapezoidalProgress(std::abs(d), v, a, tau), d);
+  };
+  return {remaining(last_motion_.pan_deg), remaining(last_motion_.tilt_deg)};
+}
+
+Eigen::Matrix3d SimPtzCamera::TrueCameraFromViewAt(double t) const {
+  const Eigen::Matrix3d at_rest = mechanics_.TrueCameraFromView();
+  const Eigen::Vector2d left = RemainingMotionDeg(t);
+  if (left.isZero()) return at_rest;
+  const PanTilt axes = mechanics_.TrueAxes();
+  const PanTilt then{axes.pan - DegToRad(left.x()), axes.tilt - DegToRad(left.y())};
+  return CameraFromViewRotation(then) * CameraFromViewRotation(axes).transpose() * at_rest;
 }
 
 Status SimPtzCamera::WaitUntilIdle(double timeout_s) {
@@ -105,7 +130,20 @@ Result<Frame> SimPtzCamera::GrabFrame() {
   clock_.AdvanceTo(delivered);
 
   Frame frame;
-  const RenderView view = CurrentView(static_cast<std::uint64_t>(k));
+  RenderView view = CurrentView(static_cast<std::uint64_t>(k));
+  // A frame exposed while the head still moves (rest_report_lead_s): the pose at
+  // mid-exposure, smeared by the image motion of the optical axis over the exposure.
+  const double exposure_start = static_cast<double>(k) * period;
+  const double shutter = sim_.imaging.exposure_time_s;
+  if (!RemainingMotionDeg(exposure_start).isZero()) {
+    view.camera_from_view = TrueCameraFromViewAt(exposure_start + 0.5 * shutter);
+    const Eigen::Vector3d axis = view.camera_from_view.col(2);
+    auto pixel = [&](double t) {
+      const Eigen::Vector3d x = TrueCameraFromViewAt(t).transpose() * axis;
+      return Eigen::Vector2d(view.intrinsics.fx * x.x() / x.z(), view.intrinsics.fy * x.y() / x.z());
+    };
+    view.motion_blur_px = pixel(exposure_start + shutter) - pixel(exposure_start);
+  }
   frame.image = renderer_.Render(view);
   frame.timestamp = delivered;
   frame.position = mechanics_.Reported();

@@ -7,8 +7,11 @@
 //     latency (the round trip of the HTTP command); the motion starts then, or
 //     when a motion still under way ends (commands queue, they do not blend), and
 //     lasts PtzMechanics::Move()'s duration; the camera is at rest `settle_time_s`
-//     after the motion ends. A bad command is a kInvalidArgument error and changes
-//     nothing (and costs the latency, like a real "Error:" reply).
+//     after the motion ends, plus ImagingModel::autofocus_time_s when the zoom
+//     changed, minus MechanicsModel::rest_report_lead_s (a camera that reports
+//     rest before its axes have stopped; never before the motion starts). A bad
+//     command is a kInvalidArgument error and changes nothing (and costs the
+//     latency, like a real "Error:" reply).
 //   WaitUntilIdle(timeout): advances the clock to the rest time, or by `timeout`
 //     and returns kTimeout when the rest time is further away than that.
 //   GetPosition(): the reported (quantised) position; free of clock time.
@@ -17,7 +20,11 @@
 //     exposure began at or after the rest time (and at least the newest delivered
 //     one), advancing the clock to its delivery; rendered at the TRUE pose
 //     (mechanics.h errors, simulation->plant_from_camera) with the zoom's
-//     intrinsics. Frame::position is the reported position.
+//     intrinsics. Frame::position is the reported position. A frame exposed
+//     before the axes stopped (only with rest_report_lead_s > 0) is rendered at
+//     the pose of mid-exposure along the move's trapezoidal profile (each axis
+//     its own, mechanics.h) and smeared by the motion of the optical axis's image
+//     over ImagingModel::exposure_time_s (renderer.h); TruthOf gives that pose's corners.
 //   Limits: endless pan, tilt -90..0 deg, zoom 1..9999, 1.8..150 deg/s.
 // TruthOf(frame): the true pixel corners of every tag in a frame this camera
 // returned (renderer.h's TagTruth), looked up by the frame's timestamp among the
@@ -80,6 +87,16 @@ class SimPtzCamera final : public PtzCamera {
   double motion_end_time_ = 0.0;
   double rest_time_ = 0.0;
   std::int64_t last_frame_index_ = -1;
+  // The last move, for frames exposed before it ends (rest_report_lead_s).
+  struct Motion {
+    double start = 0.0;
+    double pan_deg = 0.0;  // signed, the way it turns
+    double tilt_deg = 0.0;
+    double speed_deg_s = 1.0;
+  };
+  Motion last_motion_;
+  Eigen::Vector2d RemainingMotionDeg(double t) const;  // of pan and tilt still to go at time t
+  Eigen::Matrix3d TrueCameraFromViewAt(double t) const;
   struct KeptView {
     double timestamp;
     RenderView view;

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
+
+#include "plantshadow/camera/sim/sim_intrinsics.h"
 #include "plantshadow/testing/sim_test_plant.h"
 #include "plantshadow/core/units.h"
 #include "plantshadow/geometry/axis_correction.h"
@@ -119,6 +122,78 @@ TEST(SimPtzCameraTest, SystematicErrorsMatchTheAxisCorrectionModel) {
   }
 }
 
+TEST(SimPtzCameraTest, AutofocusDelaysRestOnlyAfterAZoomChange) {
+  Plant plant = TestPlant();
+  plant.simulation->imaging.autofocus_time_s = 0.8;
+  auto camera = MakeCamera(plant);
+  ASSERT_TRUE(camera->MoveAbsolute({DegToRad(90.0), 0.0, 1.0}, 1.0).ok());  // zoom unchanged
+  ASSERT_TRUE(camera->WaitUntilIdle(10.0).ok());
+  EXPECT_NEAR(camera->clock().Now(), 1.3, 1e-12);  // as without autofocus (VirtualClockFollowsTheMove)
+  ASSERT_TRUE(camera->MoveAbsolute({DegToRad(90.0), 0.0, 1001.0}, 1.0).ok());
+  ASSERT_TRUE(camera->WaitUntilIdle(10.0).ok());
+  // Latency 0.05 + zoom travel 2.5 s x 1000 / 9998 + settle 0.15 + autofocus 0.8.
+  EXPECT_NEAR(camera->clock().Now(), 1.3 + 0.05 + 2.5 * 1000.0 / 9998.0 + 0.15 + 0.8, 1e-9);
+}
+
+TEST(SimPtzCameraTest, AFrameExposedDuringASlowMoveIsSmearedAtItsMidExposurePose) {
+  Plant plant = TestPlant();
+  plant.simulation->mechanics.settle_time_s = 0.0;
+  plant.simulation->mechanics.rest_report_lead_s = 0.5;  // reports rest half a second early
+  const double shutter = 0.1;
+  plant.simulation->imaging.exposure_time_s = shutter;
+  plant.simulation->imaging.noise_sigma = 0.0;  // the gradient energy below is the tag's alone
+  const PanTilt aim = AimAt(plant, {13.0, 7.5, 0.0});  // tag 0
+  const double zoom = 5000.0;
+  auto camera = MakeCamera(plant);
+  // Start 1 deg of pan short, then approach slowly (1 % speed: 1.8 deg/s).
+  ASSERT_TRUE(camera->MoveAbsolute({aim.pan - DegToRad(1.0), aim.tilt, zoom}, 1.0).ok());
+  ASSERT_TRUE(camera->WaitUntilIdle(10.0).ok());
+  camera->clock().SleepFor(1.0);  // the lead of the first move is over
+  ASSERT_TRUE(camera->MoveAbsolute({aim.pan, aim.tilt, zoom}, 0.01).ok());
+  ASSERT_TRUE(camera->WaitUntilIdle(10.0).ok());
+  const Result<Frame> frame = camera->GrabFrame();
+  ASSERT_TRUE(frame.ok());
+  const Result<std::vector<TagTruth>> truth = camera->TruthOf(*frame);
+  ASSERT_TRUE(truth.ok());
+  const TagTruth* t = nullptr;
+  for (const TagTruth& x : *truth)
+    if (x.tag_id == 0) t = &x;
+  ASSERT_NE(t, nullptr);
+  // At rest the tag would be at the image centre (up to the readout step); mid-exposure
+  // the head is still (motion end - mid exposure) x 1.8 deg/s of pan short of it,
+  // which turns the optical axis by that times cos(tilt).
+  const double exposure_start = frame->timestamp - plant.simulation->mechanics.stream_latency_s;
+  const double mid = exposure_start + 0.5 * shutter;
+  const double motion_end = camera->rest_time() + 0.5;
+  const double fx = SimIntrinsicsAtZoom(plant.simulation->imaging, zoom).fx;
+  const double short_px = fx * DegToRad(1.8 * (motion_end - mid)) * std::cos(aim.tilt);
+  EXPECT_GT(short_px, 40.0);
+  EXPECT_NEAR((t->centre - Eigen::Vector2d(959.5, 539.5)).norm(), short_px, 0.02 * short_px + 2.0);
+  // The smear is symmetric about the mid-exposure pose: the detected centre is the truth's.
+  Result<AprilTagDetector> detector = AprilTagDetector::Create();
+  ASSERT_TRUE(detector.ok());
+  const Result<std::vector<TagDetection>> detections = detector->Detect(frame->image);
+  ASSERT_TRUE(detections.ok());
+  ASSERT_EQ(detections->size(), 1u);
+  EXPECT_LT((detections->front().centre - t->centre).norm(), 0.5);
+  // The frame is smeared by about fx cos(tilt) x 1.8 deg/s x 0.1 s along the image
+  // motion: edges across it widen, so the gradient energy around the tag drops
+  // against a frame at rest (the tag then at the image centre).
+  const double smear_px = fx * DegToRad(1.8) * shutter * std::cos(aim.tilt);
+  EXPECT_GT(smear_px, 10.0);
+  camera->clock().SleepFor(1.0);
+  const Result<Frame> later = camera->GrabFrame();
+  ASSERT_TRUE(later.ok());
+  auto energy_around = [](const cv::Mat& image, const Eigen::Vector2d& c) {
+    const cv::Rect around(static_cast<int>(c.x()) - 160, static_cast<int>(c.y()) - 160, 320, 320);
+    cv::Mat gx, gy;
+    cv::Sobel(image(around), gx, CV_32F, 1, 0);
+    cv::Sobel(image(around), gy, CV_32F, 0, 1);
+    return cv::norm(gx, cv::NORM_L2SQR) + cv::norm(gy, cv::NORM_L2SQR);
+  };
+  EXPECT_LT(energy_around(frame->image, t->centre), 0.6 * energy_around(later->image, {959.5, 539.5}));
+}
+
 TEST(SimPtzCameraTest, CreateRejectsBadModels) {
   Plant plant = TestPlant();
   plant.simulation->mechanics.max_speed_deg_s = -1.0;
@@ -128,6 +203,11 @@ TEST(SimPtzCameraTest, CreateRejectsBadModels) {
   plant = TestPlant();
   plant.simulation->imaging.noise_sigma = -1.0;
   EXPECT_FALSE(SimPtzCamera::Create(plant).ok());
+  plant = TestPlant();
+  plant.simulation->mechanics.rest_report_lead_s = -0.1;
+  const auto bad_lead = SimPtzCamera::Create(plant);
+  ASSERT_FALSE(bad_lead.ok());
+  EXPECT_NE(bad_lead.error().message.find("rest_report_lead_s"), std::string::npos);
 }
 
 }  // namespace
