@@ -17,14 +17,14 @@
 //   backlash: {pan_deg, tilt_deg}
 //   repeatability: {range_at_approach_speed_deg, readout_resolution_deg}
 //   motion: {start_latency_s, start_latency_median_s}   (optional: measured by calibrate)
+//   response: srgb | linear | gamma <g> | {table: [256 linear values, one per code]}
+//     (the camera response the detector linearises with before its sub-pixel
+//     edge fit, vision/camera_response.h; default srgb, what IP cameras deliver)
 //
 // The motion-start latency is the longest time measured from sending a move to the
 // first position reading that showed motion (wall seconds, the command's and the
 // reading's round trips included). The drivers wait that long for a move to begin
 // before they count readings as rest (rest_wait.h): MotionStartTimeout.
-//   response: srgb | linear | gamma <g> | {table: [256 linear values, one per code]}
-//     (the camera response the detector linearises with before its sub-pixel
-//     edge fit, vision/camera_response.h; default srgb, what IP cameras deliver)
 #pragma once
 
 #include <filesystem>
