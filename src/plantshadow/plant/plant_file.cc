@@ -363,7 +363,6 @@ Plant ParseRoot(const Parser& p, const YAML::Node& doc) {
   ReadHall(p, root, plant);
   camera_yaml::ReadCameraSections(p, root, plant);
   internal::ReadFloorSection(p, root, plant);
-  ReadCamera(p, root, plant);
   ReadMarkers(p, root, plant);
   TagRegistry tags(*TagFamilyCodeCount(plant.markers.family));
   ReadLandmarks(p, root, plant, tags);

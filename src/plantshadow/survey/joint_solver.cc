@@ -470,15 +470,15 @@ Result<FacilityResult> TieFacility(const JointPoint& p, const std::vector<Facili
 namespace {
 
 // Every facility: from its tie point, or from the one camera that saw it.
-Status LocateFacilities(const Plant& plant, const JointState& s, const JointSolveOptions& o, JointSolution& out) {
+Status LocateFacilities(const Plant& plant, const JointState& s, JointSolution& out) {
   const double quad_edge = plant.markers.QuadEdge();
   for (const Facility& f : plant.facilities) {
     JointFacilityReport report;
     report.id = f.id;
     MarkerMounting mounting;
     mounting.facility_from_marker = f.facility_from_marker;
-    mounting.sigma_position = o.single.mounting_sigma_position;
-    mounting.sigma_yaw = o.single.mounting_sigma_yaw;
+    mounting.sigma_position = f.mounting_sigma_position;  // per facility (plant file)
+    mounting.sigma_yaw = f.mounting_sigma_yaw;
     std::vector<FacilityEstimate> per_camera;
     int sightings = 0;
     for (const JointCamera& c : s.cameras) {
@@ -635,7 +635,7 @@ Result<JointSolution> SolveJointShadow(const Plant& plant, const std::vector<Obs
       out.messages.push_back("camera " + id + " has no observations; its marks are measured only where other cameras see them");
   ReportCameras(plant, s, out);
   ReportLandmarks(plant, s, out);
-  PS_RETURN_IF_ERROR(LocateFacilities(plant, s, options, out));
+  PS_RETURN_IF_ERROR(LocateFacilities(plant, s, out));
   int ties = 0;
   for (const JointPoint& p : s.points) ties += p.facility ? 1 : 0;
   std::ostringstream r;
