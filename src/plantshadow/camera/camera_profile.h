@@ -19,8 +19,7 @@
 //   motion: {start_latency_s, start_latency_median_s}   (optional: measured by calibrate)
 //   response: srgb | linear | gamma <g> | {table: [256 linear values, one per code]}
 //     (the camera response the detector linearises with before its sub-pixel
-//     edge fit, vision/camera_response.h; default linear, as the virtual camera renders;
-//     a real IP camera delivers srgb: state it in its profile)
+//     edge fit, vision/camera_response.h; default srgb, what IP cameras deliver)
 //
 // The motion-start latency is the longest time measured from sending a move to the
 // first position reading that showed motion (wall seconds, the command's and the
@@ -51,7 +50,7 @@ struct CameraProfile {
   // largest and the median measured (calibrate); unset if never measured.
   std::optional<double> motion_start_latency_s;
   std::optional<double> motion_start_latency_median_s;
-  CameraResponse response = CameraResponse::Linear();  // what the virtual camera renders by default
+  CameraResponse response = CameraResponse::Srgb();
 
   // The correction for readings taken after a move toward increasing pan and
   // tilt (the scan's approach): the axes lag by half their backlash.

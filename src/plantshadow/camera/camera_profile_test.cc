@@ -83,13 +83,13 @@ TEST(CameraProfile, MotionStartLatencyRoundTripAndTimeout) {
       << no_max.error().message;
 }
 
-TEST(CameraProfile, ResponseDefaultsToLinearAndRoundTripsEveryForm) {
-  EXPECT_EQ(DefaultCameraProfile().response.kind, CameraResponse::Kind::kLinear);
+TEST(CameraProfile, ResponseDefaultsToSrgbAndRoundTripsEveryForm) {
+  EXPECT_EQ(DefaultCameraProfile().response.kind, CameraResponse::Kind::kSrgb);
   const std::string base =
       "model: x\nzoom: {hfov_wide_deg: 59.2, hfov_tele_deg: 6}\nrepeatability: {range_at_approach_speed_deg: 0.02}\n";
   auto none = ParseCameraProfileYaml(base, "p.yaml");
   ASSERT_TRUE(none.ok()) << none.error().ToString();
-  EXPECT_EQ(none->response.kind, CameraResponse::Kind::kLinear);  // a profile without the key: the default
+  EXPECT_EQ(none->response.kind, CameraResponse::Kind::kSrgb);  // a profile without the key: the default
   auto gamma = ParseCameraProfileYaml(base + "response: gamma 2.4\n", "p.yaml");
   ASSERT_TRUE(gamma.ok()) << gamma.error().ToString();
   EXPECT_EQ(gamma->response.kind, CameraResponse::Kind::kGamma);

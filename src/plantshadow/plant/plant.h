@@ -162,10 +162,8 @@ struct ImagingModel {
   int jpeg_quality = 85;
   // The camera response of the frames (vision/camera_response.h): "linear",
   // "srgb" or "gamma <g>". The scene's light is linear; blur mixes it before
-  // the response encodes it, as in a real camera. Default linear for now: on
-  // sRGB frames tags of about 18 px are lost (sim_benchmark's check view, the
-  // zoom calibration's widest step), which the scans are not yet sized for.
-  std::string response = "linear";
+  // the response encodes it, as in a real camera.
+  std::string response = "srgb";
   double exposure = 1.0;   // gain on the scene's light; above about 1.15 the white paper clips (over-exposure)
   double contrast = 1.0;   // lighting contrast: light' = c light + (1 - c) half scale (veiling glare, haze)
   double exposure_time_s = 0.01;  // shutter: how far a frame exposed while the head moves is smeared

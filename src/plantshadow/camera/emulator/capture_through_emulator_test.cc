@@ -36,9 +36,16 @@ constexpr const char* kCaptureUser = "operator";
 constexpr const char* kCapturePassword = "capture-pw-7";
 constexpr unsigned kSeed = 11;
 
+// paper-line with the sensor's noise and exposure flicker off: they are drawn per
+// frame, and the emulator takes frames the direct capture does not (its stream,
+// its snapshots' pacing), so with them on the two captures would see different
+// draws. A mark's measured height follows its quad's size, which two draws of
+// 2-grey-level noise move by ~1 mm on paper-line: that is the camera, not the drivers.
 Plant PaperLine() {
   Plant plant = LoadScenario("paper-line").value();
   plant.simulation->seed = kSeed;
+  plant.simulation->imaging.noise_sigma = 0.0;
+  plant.simulation->imaging.exposure_variation = 0.0;
   return plant;
 }
 
@@ -191,6 +198,9 @@ CaptureRun CaptureThrough(const std::string& personality_name) {
       FindPersonality(personality_name == "blocking-onvif" ? "blocking" : personality_name).value();
   CameraEmulatorOptions options;
   options.behaviour = personality.behaviour;
+  // At time scale 0.005 a capture takes under 2 s of wall time, where the real one
+  // takes minutes: the nonce lives 0.4 s here so that the capture outlives several.
+  if (personality_name == "digest-onvif") options.behaviour.digest_nonce_lifetime_s = 0.4;
   const bool onvif = personality.onvif || personality_name == "blocking-onvif";
   // The drivers wait for a move to begin as long as the calibrated profile says.
   const MotionLatencyResult latency = MeasureLatencyOnTwin(plant, options, onvif);
@@ -250,7 +260,7 @@ TEST_P(CaptureThroughEmulator, GivesTheSamePosesAsTheVirtualCameraDirectly) {
   if (name == "strict-onvif" || name == "axis-onvif" || name == "digest-onvif") {
     EXPECT_EQ(run.stats.empty_posts, 0) << "a body-less Digest probe reached the camera";
   }
-  if (name == "digest-onvif") {  // HTTP Digest only, SHA-256, nonces stale after 2 s
+  if (name == "digest-onvif") {  // HTTP Digest only, SHA-256, stale nonces
     EXPECT_EQ(run.stats.digest_replays, 0);
     EXPECT_GT(run.stats.stale_nonces, 0) << "the capture should outlive a nonce";
     EXPECT_LE(run.stats.digest_challenges, run.stats.stale_nonces + 2) << "the nonce was not kept";
