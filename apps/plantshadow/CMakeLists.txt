@@ -21,7 +21,7 @@ if(PLANTSHADOW_BUILD_TESTS)
       tests/flow_command_test.cc tests/watch_command_test.cc)
   if(cli_test_sources)
     add_executable(plantshadow_cli_tests ${cli_test_sources})
-    target_link_libraries(plantshadow_cli_tests PRIVATE plantshadow_core plantshadow_vision plantshadow_history
+    target_link_libraries(plantshadow_cli_tests PRIVATE plantshadow_core plantshadow_camera plantshadow_vision plantshadow_history
                                                         plantshadow_server)
     target_link_libraries(plantshadow_cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
     target_compile_definitions(plantshadow_cli_tests PRIVATE PLANTSHADOW_CLI="$<TARGET_FILE:plantshadow>")

@@ -1,6 +1,6 @@
 // `plantshadow watch (--plant plant.yaml | --scenario NAME) [--every 10m] [--count N]
 //  [--out DIR] [--db FILE] [--full-every N] [--mqtt mqtt://HOST:PORT/TOPIC]
-//  [--camera URI] [--credentials FILE] [--sim-move ID:DX:DY:DYAW_DEG@PASS] [--seed N]`: the living digital shadow
+//  [--camera URI] [--credentials FILE] [--profile FILE] [--sim-move ID:DX:DY:DYAW_DEG@PASS] [--seed N]`: the living digital shadow
 // (watch/watch_loop.h): full captures and verification passes, every capture in
 // the history, changes reported, exports rewritten only on change. On the virtual
 // camera time is virtual: --every advances its clock and the loop runs as fast as
@@ -10,9 +10,12 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 
 #include "capture_options.h"
 #include "command.h"
+#include "plantshadow/camera/camera_profile.h"
+#include "plantshadow/camera/factory/camera_factory.h"
 #include "plantshadow/capture/camera_source.h"
 #include "plantshadow/capture/capture.h"
 #include "plantshadow/core/atomic_file.h"
@@ -52,7 +55,7 @@ Result<double> ParseDuration(const std::string& text) {
 }
 
 struct WatchArgs {
-  std::string plant, scenario, every = "10m", out, db, mqtt;
+  std::string plant, scenario, every = "10m", out, db, mqtt, profile;
   CameraFlags camera;
   int count = 0, full_every = 6;
   std::vector<std::string> moves;
@@ -93,9 +96,12 @@ Result<WatchedPlant> LoadWatchedPlant(const WatchArgs& args) {
 
 // Every pass's camera: the virtual one (seed + pass, --sim-move applied) or the
 // real one, opened when its pass is due.
-Result<CameraSource> WatchCameras(const Plant& plant, const WatchArgs& args) {
+Result<CameraSource> WatchCameras(const Plant& plant, const WatchArgs& args,
+                                  const std::optional<CameraProfile>& profile) {
   CameraRequest request = args.camera.ToRequest();
   request.open.seed = args.seed;
+  // The profile's measured motion-start latency sets the drivers' wait for a move to begin.
+  if (profile) UseCameraProfile(*profile, &request.open);
   for (const auto& m : args.moves) {
     auto move = ParseSimMove(m);
     if (!move.ok()) return move.error();
@@ -143,13 +149,18 @@ int RunWatch(const WatchArgs& args) {
   auto watched = LoadWatchedPlant(args);
   if (!watched.ok()) return Fail(watched.error().message);
   const Plant& plant = watched->plant;
-  auto cameras = WatchCameras(plant, args);
+  WatchOptions options;
+  if (!args.profile.empty()) {
+    auto profile = LoadCameraProfile(args.profile);
+    if (!profile.ok()) return Fail(profile.error().message);
+    options.capture.profile = *profile;
+  }
+  auto cameras = WatchCameras(plant, args, options.capture.profile);
   if (!cameras.ok()) return Fail(cameras.error().message);
   auto db = HistoryDb::Open(watched->db_path, HistoryDb::Mode::kReadWrite);
   if (!db.ok()) return Fail(db.error().message);
   auto mqtt = ConnectMqtt(args.mqtt, watched->db_path);
   if (!mqtt.ok()) return Fail(mqtt.error().message);
-  WatchOptions options;
   auto detector =
       AprilTagDetector::Create(DetectorOptionsFor(plant, options.capture.profile.value_or(DefaultCameraProfile())));
   if (!detector.ok()) return Fail(detector.error().message);
@@ -191,6 +202,9 @@ RunFn SetupWatch(CLI::App& sub) {
   sub.add_option("--full-every", args->full_every, "Every Nth regular pass is a full capture")->capture_default_str();
   sub.add_option("--mqtt", args->mqtt, "Publish to mqtt://HOST[:PORT]/TOPIC: TOPIC/layout (retained), TOPIC/changes");
   args->camera.AddTo(sub);
+  sub.add_option("--profile", args->profile,
+                 "Camera profile YAML (plantshadow calibrate): zoom, axis correction, response, motion latency; "
+                 "default: the paper's calibration");
   sub.add_option("--seed", args->seed, "Virtual camera: seed of the first pass (pass k uses seed + k)");
   sub.add_option("--sim-move", args->moves,
                  "Virtual camera: move a facility's true pose after pass PASS, ID:DX:DY:DYAW_DEG@PASS (metres, degrees)");

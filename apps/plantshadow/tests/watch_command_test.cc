@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_test_util.h"
+#include "plantshadow/camera/camera_profile.h"
 #include "plantshadow/history/history_db.h"
 #include "plantshadow/testing/mqtt_test_util.h"
 #include "plantshadow/server/shadow_server.h"
@@ -198,6 +199,30 @@ TEST_F(WatchCommandTest, BadArgumentsAreErrors) {
   EXPECT_EQ(mqtt.exit_code, 1);
   EXPECT_NE(mqtt.err.find("mqtt://"), std::string::npos) << mqtt.err;
   EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+// --profile: a calibrated profile (here the default with a measured motion-start
+// latency) is taken; a broken one is refused with its file and field named, and
+// nothing is stored.
+TEST_F(WatchCommandTest, TakesACameraProfileAndRefusesABrokenOne) {
+  CameraProfile profile = DefaultCameraProfile();
+  profile.motion_start_latency_s = 0.3;
+  ASSERT_TRUE(SaveCameraProfile(dir_ / "profile.yaml", profile).ok());
+  const fs::path db = dir_ / "h.sqlite";
+  auto good = RunCli("watch --scenario paper-line --count 1 --quiet --profile " + (dir_ / "profile.yaml").string() +
+                         " --db " + db.string(),
+                     dir_);
+  EXPECT_EQ(good.exit_code, 0) << good.err;
+  EXPECT_NE(good.out.find("pass 0 full"), std::string::npos) << good.out;
+  std::ofstream(dir_ / "broken.yaml") << Slurp(dir_ / "profile.yaml") << "response: gamma -3\n";
+  const fs::path db2 = dir_ / "h2.sqlite";
+  auto broken = RunCli("watch --scenario paper-line --count 1 --quiet --profile " + (dir_ / "broken.yaml").string() +
+                           " --db " + db2.string(),
+                       dir_);
+  EXPECT_EQ(broken.exit_code, 1);
+  EXPECT_NE(broken.err.find("broken.yaml"), std::string::npos) << broken.err;
+  EXPECT_NE(broken.err.find("response"), std::string::npos) << broken.err;
+  EXPECT_FALSE(fs::exists(db2));
 }
 
 }  // namespace
