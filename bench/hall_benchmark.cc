@@ -30,6 +30,7 @@
 #include "plantshadow/plant/hall_truth.h"
 #include "plantshadow/plant/scenarios.h"
 #include "plantshadow/scan/scan.h"
+#include "plantshadow/survey/mark_height.h"
 #include "plantshadow/survey/report.h"
 #include "plantshadow/survey/solve.h"
 #include "plantshadow/vision/apriltag_detector.h"
@@ -260,6 +261,48 @@ bool RunRealHall(AprilTagDetector& detector, int seeds, int first_seed, nlohmann
   return ok;
 }
 
+// --diagnose-ranges: every fine sighting of a measure mark in one capture, its
+// range from the quad (survey/mark_height.h, at the solved camera, print scale
+// not divided out) against the true range, with the quad's size and the view
+// angle: where a range error beyond its σ comes from.
+bool DiagnoseRanges(AprilTagDetector& detector, const std::string& scenario, FloorTolerance floor, unsigned seed,
+                    const std::string& response) {
+  auto nominal = LoadScenario(scenario);
+  if (!nominal.ok()) return false;
+  HallTruthCase c;
+  c.floor = floor;
+  Plant truth = RealHallTruth(*nominal, c, seed);
+  truth.simulation->imaging.response = response;
+  auto scanned = Scan(*nominal, truth, detector);
+  if (!scanned.ok()) return std::cerr << scanned.error().ToString() << "\n", false;
+  auto solved = SolveShadow(*nominal, *scanned, SolveOptions{});
+  if (!solved.ok()) return std::cerr << solved.error().ToString() << "\n", false;
+  const HallTruth hall(truth);
+  const Rigid3d& camera = solved->shadow.plant_from_camera;
+  const Eigen::Vector3d true_centre = truth.simulation->plant_from_camera.translation;
+  std::printf("%-6s %4s %7s %7s %8s %8s %7s %6s %7s\n", "id", "tag", "edge", "off-nad", "range", "err mm",
+              "err/s", "s mm", "cam mm");
+  for (const TagObservation& t : scanned->tags) {
+    if (t.phase != ScanPhase::kFine) continue;
+    const Facility* f = nullptr;
+    for (const Facility& fac : nominal->facilities)
+      if (fac.tag_id == t.tag_id) f = &fac;
+    if (!f) continue;
+    auto quad = TagRangeOf(*scanned, t, camera.RotationMatrix(), Eigen::Vector3d::UnitZ(), nominal->markers.QuadEdge(),
+                           SolveOptions{}.min_corner_sigma_px);
+    if (!quad.ok()) continue;
+    const Eigen::Vector3d mark = hall.PlantFromMarker(*f).translation;
+    const double true_range = (mark - camera.translation).norm();
+    const double err = quad->range.range - true_range;
+    const double sigma = quad->range.relative_sigma * true_range;
+    const Eigen::Vector3d ray = (mark - camera.translation).normalized();
+    std::printf("%-6s %4d %7.1f %7.1f %8.3f %8.1f %7.2f %6.1f %7.1f%s\n", f->id.c_str(), t.tag_id, quad->edge_px,
+                RadToDeg(std::acos(std::min(1.0, -ray.z()))), true_range, 1e3 * err, err / sigma, 1e3 * sigma,
+                1e3 * (camera.translation - true_centre).norm(), QuadIsSquare(*quad) ? "" : "  not square");
+  }
+  return true;
+}
+
 int Main(int argc, char** argv) {
   CLI::App app{"real-hall benchmark: floors, plinths, print scale; measured vs assumed heights"};
   int seeds = 3;
@@ -268,9 +311,19 @@ int Main(int argc, char** argv) {
   app.add_option("--seeds", seeds, "seeds per case")->check(CLI::PositiveNumber);
   app.add_option("--first-seed", first_seed, "first seed");
   app.add_option("--json", json_path, "write the figures as JSON");
+  std::string diagnose, response = "srgb";
+  app.add_option("--response", response, "with --diagnose-ranges: the virtual camera's and the detector's response");
+  app.add_option("--diagnose-ranges", diagnose, "only list the quad ranges of one capture of SCENARIO (flat floor, --first-seed)");
   CLI11_PARSE(app, argc, argv);
-  auto detector = AprilTagDetector::Create({});
+  AprilTagDetectorOptions detector_options;
+  auto parsed_response = ParseCameraResponse(response);
+  if (!parsed_response.ok()) return std::cerr << parsed_response.error().ToString() << "\n", 1;
+  detector_options.response = *parsed_response;
+  auto detector = AprilTagDetector::Create(diagnose.empty() ? AprilTagDetectorOptions{} : detector_options);
   if (!detector.ok()) return std::cerr << detector.error().ToString() << "\n", 1;
+  if (!diagnose.empty())
+    return DiagnoseRanges(*detector, diagnose, FloorTolerance::kFlat, static_cast<unsigned>(first_seed), response) ? 0
+                                                                                                                   : 1;
   nlohmann::json out = nlohmann::json::array();
   const bool ok = RunRealHall(*detector, seeds, first_seed, &out);
   if (!json_path.empty()) std::ofstream(json_path) << out.dump(2) << "\n";

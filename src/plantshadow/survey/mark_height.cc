@@ -3,7 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <limits>
 #include <vector>
+
+#include <Eigen/Geometry>
+#include <Eigen/QR>
 
 #include "plantshadow/model/view_geometry.h"
 
@@ -13,6 +18,64 @@ namespace {
 constexpr double kUnknownBatchSigma = 0.005;  // a printer's scale error, 0.1-0.5 % (DESIGN.md)
 constexpr double kSquareFactor = 5.0;
 constexpr double kSquareFloor = 0.005;
+
+// σ of the range from the quad's four edge lines, each fitted to its edge with
+// samples of equal noise: a line of image length L has its midpoint offset σ
+// k / sqrt(L) and its angle σ k sqrt(12) / L^1.5 (a straight-line fit), so its
+// ends are 2 k / sqrt(L) off; k puts the ends of an edge of the quad's mean
+// length at `pixel_sigma`. The corners are the lines' intersections, and the
+// range's derivative by each line's offset and angle is taken numerically. A
+// tag seen face-on gets pixel_sigma per corner coordinate, as before; one seen
+// obliquely, with short edges meeting at sharp image angles, gets what its
+// geometry gives (up to 4 x more at 75 deg off the nadir on learning-factory).
+double RangeSigmaFromEdgeLines(const std::array<Eigen::Vector2d, 4>& px, double mean_edge, double pixel_sigma,
+                               const std::function<double(const std::array<Eigen::Vector2d, 4>&)>& range_of) {
+  struct Line {
+    Eigen::Vector2d point, direction;
+  };
+  std::array<Line, 4> lines;  // line i runs from corner i to corner i + 1
+  std::array<double, 4> length{};
+  for (size_t i = 0; i < 4; ++i) {
+    const Eigen::Vector2d d = px[(i + 1) % 4] - px[i];
+    length[i] = d.norm();
+    if (!(length[i] > 1e-6)) return std::numeric_limits<double>::infinity();
+    lines[i] = {0.5 * (px[i] + px[(i + 1) % 4]), d / length[i]};
+  }
+  auto corners_of = [](const std::array<Line, 4>& l, std::array<Eigen::Vector2d, 4>* out) {
+    for (size_t c = 0; c < 4; ++c) {  // corner c: the end of line c - 1 and the start of line c
+      const Line& a = l[(c + 3) % 4];
+      const Line& b = l[c];
+      Eigen::Matrix2d m;
+      m << a.direction, -b.direction;
+      if (std::abs(m.determinant()) < 1e-12) return false;
+      const Eigen::Vector2d st = m.colPivHouseholderQr().solve(b.point - a.point);
+      (*out)[c] = a.point + st.x() * a.direction;
+    }
+    return true;
+  };
+  const double k = 0.5 * pixel_sigma * std::sqrt(mean_edge);
+  const double r0 = range_of(px);
+  double variance = 0.0;
+  for (size_t i = 0; i < 4; ++i) {
+    const double sigma_offset = k / std::sqrt(length[i]);
+    const double sigma_angle = k * std::sqrt(12.0) / std::pow(length[i], 1.5);
+    for (int which = 0; which < 2; ++which) {
+      std::array<Line, 4> moved = lines;
+      const double step = 0.01;  // of σ: the range is smooth in the lines
+      const Eigen::Vector2d normal(-lines[i].direction.y(), lines[i].direction.x());
+      if (which == 0) {
+        moved[i].point += step * sigma_offset * normal;
+      } else {
+        moved[i].direction = Eigen::Rotation2Dd(step * sigma_angle) * lines[i].direction;
+      }
+      std::array<Eigen::Vector2d, 4> c;
+      if (!corners_of(moved, &c)) return std::numeric_limits<double>::infinity();
+      const double dr = (range_of(c) - r0) / step;  // the range's change for 1 σ of this parameter
+      variance += dr * dr;
+    }
+  }
+  return std::sqrt(variance);
+}
 
 }  // namespace
 
@@ -24,10 +87,19 @@ Result<MeasuredQuad> TagRangeOf(const Observations& o, const TagObservation& t, 
   MeasuredQuad q;
   for (size_t c = 0; c < 4; ++c) q.edge_px += (t.corners[(c + 1) % 4] - t.corners[c]).norm() / 4.0;
   q.pixel_sigma = std::max(o.pixel_sigma, min_pixel_sigma);
-  auto range = RangeFromQuad(corners, centre, (r_pc.transpose() * normal_in_plant).normalized(), quad_edge,
-                             t.intrinsics.fx, q.pixel_sigma);
+  const Eigen::Vector3d normal = (r_pc.transpose() * normal_in_plant).normalized();
+  auto range = RangeFromQuad(corners, centre, normal, quad_edge, t.intrinsics.fx, q.pixel_sigma);
   if (!range.ok()) return range.error();
   q.range = *range;
+  const auto range_of = [&](const std::array<Eigen::Vector2d, 4>& px) {
+    std::array<Eigen::Vector3d, 4> bearings;
+    for (size_t c = 0; c < 4; ++c) bearings[c] = TrueBearingOfPixel(o.axis_correction, t.reported, t.intrinsics, px[c]);
+    auto r = RangeFromQuad(bearings, centre, normal, quad_edge, t.intrinsics.fx, 0.0);
+    return r.ok() ? r->range : std::numeric_limits<double>::quiet_NaN();
+  };
+  const double sigma = RangeSigmaFromEdgeLines(t.corners, q.edge_px, q.pixel_sigma, range_of);
+  // Never below the corner model's own figure; NaN or infinite (a degenerate quad): keep that.
+  if (std::isfinite(sigma)) q.range.relative_sigma = std::max(q.range.relative_sigma, sigma / q.range.range);
   return q;
 }
 
