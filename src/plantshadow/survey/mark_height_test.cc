@@ -1,8 +1,17 @@
 #include "plantshadow/survey/mark_height.h"
 
+#include <cmath>
+#include <iostream>
+#include <random>
+#include <string>
+#include <utility>
+
+#include <Eigen/Geometry>
+#include <Eigen/QR>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "plantshadow/core/units.h"
 #include "plantshadow/survey/solve.h"
 #include "plantshadow/testing/solve_test_util.h"
 
@@ -104,6 +113,74 @@ TEST(MarkHeight, AQuadThatIsNotSquareFallsBackToThePlanAndSaysSo) {
   EXPECT_FALSE(r->shadow.facilities[2].height.has_value());
   EXPECT_TRUE(r->shadow.facilities[0].height.has_value());
   EXPECT_THAT(::testing::PrintToString(r->messages), HasSubstr("facility F3: the quad of tag 12 is not square"));
+}
+
+// The range σ of TagRangeOf against a Monte Carlo of its own error model: each
+// edge line moved by its offset and angle noise (σ ∝ 1/sqrt(L) and L^-1.5, the
+// ends of a mean-length edge at pixel_sigma), the corners intersected again.
+// σ is never below the corner model's pixel_sigma / (f s) (seen face-on the
+// edge lines give less); 75 deg off the nadir the edge lines give more, and the
+// draws agree with it within 10 %.
+TEST(MarkHeight, RangeSigmaFollowsTheEdgeLinesOfAnObliqueQuad) {
+  const solve_test::SolveScene s = MakeSolveScene();
+  Observations o = s.observations;
+  o.tags.clear();
+  o.pixel_sigma = 0.1;
+  const Eigen::Vector3d c = s.plant_from_camera.translation;
+  const double quad = s.plant.markers.QuadEdge();
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  for (const auto& [off_nadir_deg, yaw] : {std::pair{5.0, 0.3}, std::pair{75.0, 0.3}, std::pair{75.0, 0.785}}) {
+    SCOPED_TRACE(std::to_string(off_nadir_deg) + " deg off the nadir, yaw " + std::to_string(yaw));
+    const double d = c.z() * std::tan(DegToRad(off_nadir_deg));
+    const Eigen::Vector3d x(c.x() + d * std::cos(0.4), c.y() + d * std::sin(0.4), 0.0);
+    const double range = (x - c).norm();
+    // About 60 px of quad at every range.
+    const Intrinsics k = Intrinsics::CentredPinhole(60.0 * range / quad);
+    const TagObservation t = RenderTag(s.plant_from_camera, 7, x, FaceUpCorners(x, yaw, quad), x, k);
+    const Eigen::Matrix3d r_pc = s.plant_from_camera.RotationMatrix();
+    auto q = TagRangeOf(o, t, r_pc, Eigen::Vector3d::UnitZ(), quad, 0.1);
+    ASSERT_TRUE(q.ok()) << q.error().ToString();
+    EXPECT_NEAR(q->range.range, range, 1e-6 * range);
+    double mean_edge = 0.0;
+    std::array<double, 4> length;
+    for (size_t i = 0; i < 4; ++i) mean_edge += (length[i] = (t.corners[(i + 1) % 4] - t.corners[i]).norm()) / 4.0;
+    const double kk = 0.5 * 0.1 * std::sqrt(mean_edge);
+    double sum = 0.0, sum2 = 0.0;
+    const int draws = 2000;
+    for (int n = 0; n < draws; ++n) {
+      std::array<Eigen::Vector2d, 4> p, dir;
+      for (size_t i = 0; i < 4; ++i) {
+        const Eigen::Vector2d e = (t.corners[(i + 1) % 4] - t.corners[i]) / length[i];
+        const Eigen::Vector2d normal(-e.y(), e.x());
+        p[i] = 0.5 * (t.corners[i] + t.corners[(i + 1) % 4]) + kk / std::sqrt(length[i]) * n01(rng) * normal;
+        dir[i] = Eigen::Rotation2Dd(kk * std::sqrt(12.0) / std::pow(length[i], 1.5) * n01(rng)) * e;
+      }
+      TagObservation moved = t;
+      for (size_t j = 0; j < 4; ++j) {
+        const size_t a = (j + 3) % 4;
+        Eigen::Matrix2d m;
+        m << dir[a], -dir[j];
+        const Eigen::Vector2d st = m.colPivHouseholderQr().solve(p[j] - p[a]);
+        moved.corners[j] = p[a] + st.x() * dir[a];
+      }
+      auto r = TagRangeOf(o, moved, r_pc, Eigen::Vector3d::UnitZ(), quad, 0.1);
+      ASSERT_TRUE(r.ok());
+      sum += r->range.range;
+      sum2 += r->range.range * r->range.range;
+    }
+    const double mc_sigma = std::sqrt(sum2 / draws - (sum / draws) * (sum / draws));
+    const double sigma = q->range.relative_sigma * q->range.range;
+    const double corner_model = 0.1 / (k.fx * quad / range) * range;
+    std::cout << off_nadir_deg << " deg off the nadir, yaw " << yaw << ": range " << range << " m, σ " << 1e3 * sigma
+              << " mm, Monte Carlo " << 1e3 * mc_sigma << " mm, corner model " << 1e3 * corner_model << " mm\n";
+    EXPECT_NEAR(sigma, std::max(mc_sigma, corner_model), 0.1 * sigma);
+    if (off_nadir_deg < 10.0) {
+      EXPECT_LT(mc_sigma, corner_model);
+    } else {
+      EXPECT_GT(sigma, 1.15 * corner_model);
+    }
+  }
 }
 
 }  // namespace
