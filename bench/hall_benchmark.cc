@@ -216,7 +216,7 @@ bool RunRealHall(AprilTagDetector& detector, int seeds, int first_seed, nlohmann
   for (const HallTruthCase& c : cases) {
     auto nominal = LoadScenario(c.scenario);
     if (!nominal.ok()) return std::cerr << nominal.error().ToString() << "\n", false;
-    std::vector<HallSolve> measured, surveyed, assumed, paper;
+    std::vector<HallSolve> measured, surveyed, assumed, paper, told_flat;
     for (int seed = first_seed; seed < first_seed + seeds; ++seed) {
       const Plant truth = RealHallTruth(*nominal, c, static_cast<unsigned>(seed));
       auto scanned = Scan(*nominal, truth, detector);
@@ -244,6 +244,11 @@ bool RunRealHall(AprilTagDetector& detector, int seeds, int first_seed, nlohmann
       solve(grid, SolveOptions{}, &surveyed);
       solve(*nominal, assumed_options, &assumed);
       solve(*nominal, paper_options, &paper);
+      if (c.floor == FloorTolerance::kFlat) {  // the user who knows the floor is flat and says so
+        Plant flat = *nominal;
+        flat.floor.tolerance = FloorTolerance::kFlat;
+        solve(flat, SolveOptions{}, &told_flat);
+      }
       if (!measured.empty() && !assumed.empty())
         std::printf("  %s seed %d: max XY measured %.1f mm (sigma model %.1f), grid %.1f, assumed %.1f, paper %.1f; "
                     "(err/s)^2 %.2f / %.2f / %.2f\n",
@@ -257,6 +262,7 @@ bool RunRealHall(AprilTagDetector& detector, int seeds, int first_seed, nlohmann
     out->push_back(SummariseHall(c.name + ", measured, 2 m grid", surveyed));
     out->push_back(SummariseHall(c.name + ", assumed", assumed));
     out->push_back(SummariseHall(c.name + ", paper method", paper));
+    if (!told_flat.empty()) out->push_back(SummariseHall(c.name + ", measured, plant file says flat", told_flat));
   }
   return ok;
 }
