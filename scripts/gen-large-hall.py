@@ -8,6 +8,8 @@ output is committed, rerun only to change the scenario:
 import math
 import random
 
+from scenario_yaml import fmt, write_facility, write_hall, write_landmarks, write_markers, write_true_facilities
+
 LENGTH, WIDTH, HEIGHT = 60.0, 40.0, 10.0
 COLUMNS = [(x, y) for x in (10.0, 20.0, 30.0, 40.0, 50.0) for y in (13.0, 27.0)]
 COLUMN_SIZE = 0.5
@@ -102,11 +104,6 @@ def visible_mark(k, mark, size, layouts):
     return next((m for m in spots if seen(m)), mark)
 
 
-def fmt(v):
-    s = f"{v:.4f}".rstrip("0").rstrip(".")
-    return "0" if s in ("-0", "") else s
-
-
 def main():
     rng = random.Random(20231108)
     out = []
@@ -117,26 +114,13 @@ def main():
     w("# every tag sits where no column or facility hides it from the camera.")
     w("# Lengths in metres, angles in degrees (docs/plant-file.md).")
     w("name: Large hall (scan timing)")
-    w("hall:")
-    w("  name: Hall L")
-    w(f"  length: {fmt(LENGTH)}")
-    w(f"  width: {fmt(WIDTH)}")
-    w(f"  height: {fmt(HEIGHT)}")
-    w("  columns:")
-    for i, (x, y) in enumerate(COLUMNS):
-        w(f"    - {{id: C{i + 1}, x: {fmt(x)}, y: {fmt(y)}, size: [{COLUMN_SIZE}, {COLUMN_SIZE}]}}")
+    write_hall(w, "Hall L", LENGTH, WIDTH, HEIGHT, COLUMNS, COLUMN_SIZE)
     w("camera:")
     w('  uri: "sim:"')
     w('  profile: ""')
     w("  approximate_position: {x: 30, y: 20, z: 9.2}")
-    w("markers:")
-    w("  family: tagStandard52h13")
-    w("  size: 0.25")
-    w("  edge: outer")
-    w("landmarks:")
-    for i, (lid, x, y, z, yaw) in enumerate(LANDMARKS):
-        w(f"  - {{id: {lid}, tag_id: {i}, x: {fmt(x)}, y: {fmt(y)}, z: {fmt(z)}, survey_sigma: 0.003, "
-          f"facing: wall, normal_yaw_deg: {yaw}}}")
+    write_markers(w, TAG_SIZE)
+    write_landmarks(w, LANDMARKS)
     w("facilities:")
     rows = []
     n = 0
@@ -165,25 +149,16 @@ def main():
     layouts = [[(r["plan"], r["size"]) for r in rows], [(r["truth"], r["size"]) for r in rows]]
     truth = []
     for k, r in enumerate(rows):
-        mx, my, h = visible_mark(k, r["mark"], r["size"], layouts)
-        (l, wd, _), (x, y, yaw) = r["size"], r["plan"]
         fid = f"F{r['n']:03d}"
-        w(f"  - id: {fid}")
-        w(f"    name: {r['name']} {r['n']}")
-        w(f"    kind: {r['kind']}")
-        w(f"    tag_id: {100 + r['n']}")
-        w(f"    marker: {{x: {fmt(mx)}, y: {fmt(my)}, z: {fmt(h)}, yaw_deg: {r['marker_yaw']}}}")
-        w(f"    box: {{size: [{fmt(l)}, {fmt(wd)}, {fmt(h)}], origin: [0, 0, 0]}}")
-        w(f"    expected_pose: {{x: {fmt(x)}, y: {fmt(y)}, yaw_deg: {fmt(yaw)}}}")
+        write_facility(w, fid, f"{r['name']} {r['n']}", r["kind"], 100 + r["n"],
+                       visible_mark(k, r["mark"], r["size"], layouts), r["marker_yaw"], r["size"], r["plan"])
         truth.append((fid,) + r["truth"])
     assert n >= 200, n
     w("simulation:")
     w("  seed: 11")
     w(f"  camera: {{x: {fmt(CAMERA[0])}, y: {fmt(CAMERA[1])}, z: {fmt(CAMERA[2])}, "
       "roll_deg: 179.5, pitch_deg: 0.4, yaw_deg: 112.0}")
-    w("  facilities:")
-    for fid, x, y, yaw in truth:
-        w(f"    {fid}: {{x: {fmt(x)}, y: {fmt(y)}, yaw_deg: {fmt(yaw)}}}")
+    write_true_facilities(w, truth)
     print("\n".join(out))
 
 

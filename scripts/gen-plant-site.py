@@ -14,6 +14,8 @@ landmark within 28 m horizontally; the layout below gives CAM5 exactly two
 import math
 import random
 
+from scenario_yaml import fmt, write_facility, write_hall, write_landmarks, write_markers, write_true_facilities
+
 LENGTH, WIDTH, HEIGHT = 120.0, 60.0, 10.0
 COLUMNS = [(x, 30.0) for x in (20.0, 40.0, 60.0, 80.0, 100.0)] + [(x, y) for x in (40.0, 80.0) for y in (10.0, 50.0)]
 COLUMN_SIZE = 0.6
@@ -47,11 +49,6 @@ KINDS = [  # kind, name, box [l, w, h]; footprints fit a 3.0 x 3.3 m cell at any
 TAG_SIZE = 0.25
 
 
-def fmt(v):
-    s = f"{v:.4f}".rstrip("0").rstrip(".")
-    return "0" if s in ("-0", "") else s
-
-
 def main():
     rng = random.Random(20261217)
     out = []
@@ -62,27 +59,14 @@ def main():
     w("# (4 m pallet racks among them), AMR stations on the packing tables.")
     w("# Lengths in metres, angles in degrees (docs/plant-file.md).")
     w("name: Plant site (six cameras)")
-    w("hall:")
-    w("  name: Hall P")
-    w(f"  length: {fmt(LENGTH)}")
-    w(f"  width: {fmt(WIDTH)}")
-    w(f"  height: {fmt(HEIGHT)}")
-    w("  columns:")
-    for i, (x, y) in enumerate(COLUMNS):
-        w(f"    - {{id: C{i + 1}, x: {fmt(x)}, y: {fmt(y)}, size: [{COLUMN_SIZE}, {COLUMN_SIZE}]}}")
+    write_hall(w, "Hall P", LENGTH, WIDTH, HEIGHT, COLUMNS, COLUMN_SIZE)
     w("cameras:")
     for cid, x, y, z, *_ in CAMERAS:
         w(f"  - id: {cid}")
         w('    uri: "sim:"')
         w(f"    approximate_position: {{x: {fmt(round(x))}, y: {fmt(round(y))}, z: {fmt(z)}}}")
-    w("markers:")
-    w("  family: tagStandard52h13")
-    w(f"  size: {TAG_SIZE}")
-    w("  edge: outer")
-    w("landmarks:")
-    for i, (lid, x, y, z, yaw, tilt) in enumerate(LANDMARKS):
-        w(f"  - {{id: {lid}, tag_id: {i}, x: {fmt(x)}, y: {fmt(y)}, z: {fmt(z)}, survey_sigma: 0.003, "
-          f"facing: wall, normal_yaw_deg: {yaw}, tilt_deg: {tilt}}}")
+    write_markers(w, TAG_SIZE)
+    write_landmarks(w, LANDMARKS)
     w("facilities:")
     truth = []
     n = 0
@@ -102,16 +86,10 @@ def main():
             my = round(rng.uniform(-0.2, 0.2) * wd, 3)
             n += 1
             fid = f"F{n:03d}"
-            w(f"  - id: {fid}")
-            w(f"    name: {name} {n}")
-            w(f"    kind: {kind}")
-            w(f"    tag_id: {100 + n}")
-            w(f"    marker: {{x: {fmt(mx)}, y: {fmt(my)}, z: {fmt(h)}, yaw_deg: {rng.choice([0, 90])}}}")
-            w(f"    box: {{size: [{fmt(l)}, {fmt(wd)}, {fmt(h)}], origin: [0, 0, 0]}}")
-            if kind == "packing" and n % 3 == 0:
-                w("    stations:")
-                w(f"      - {{id: {fid}-dock, kind: both, x: 0, y: {fmt(-(wd / 2 + 0.6))}, yaw_deg: 90}}")
-            w(f"    expected_pose: {{x: {fmt(x)}, y: {fmt(y)}, yaw_deg: {fmt(yaw)}}}")
+            stations = ([f"{{id: {fid}-dock, kind: both, x: 0, y: {fmt(-(wd / 2 + 0.6))}, yaw_deg: 90}}"]
+                        if kind == "packing" and n % 3 == 0 else [])
+            write_facility(w, fid, f"{name} {n}", kind, 100 + n, (mx, my, h), rng.choice([0, 90]), (l, wd, h),
+                           (x, y, yaw), stations)
             truth.append((fid, x + rng.gauss(0, 0.01), y + rng.gauss(0, 0.01), yaw + rng.gauss(0, 0.5)))
     assert n >= 600, n
     w("amr:")
@@ -124,9 +102,7 @@ def main():
     for cid, x, y, z, roll, pitch, yaw in CAMERAS:
         w(f"    {cid}: {{x: {fmt(x)}, y: {fmt(y)}, z: {fmt(z)}, roll_deg: {fmt(roll)}, pitch_deg: {fmt(pitch)}, "
           f"yaw_deg: {fmt(yaw)}}}")
-    w("  facilities:")
-    for fid, x, y, yaw in truth:
-        w(f"    {fid}: {{x: {fmt(x)}, y: {fmt(y)}, yaw_deg: {fmt(yaw)}}}")
+    write_true_facilities(w, truth)
     print("\n".join(out))
 
 

@@ -53,6 +53,20 @@ struct RestRule {
   double settle_delay_s = 0.15;
 };
 
+// The rule from a driver's options (VapixOptions, OnvifOptions: both have these
+// five fields); `settle` false leaves the settle delay out (a wait that ends
+// in another move, not a frame).
+template <typename DriverOptions>
+RestRule RestRuleFrom(const DriverOptions& options, bool settle) {
+  RestRule rule;
+  rule.start_timeout_s = options.motion_start_timeout_s;
+  rule.poll_interval_s = options.poll_interval_s;
+  rule.tolerance_deg = options.position_tolerance_deg;
+  rule.stall_polls = options.stall_polls;
+  rule.settle_delay_s = settle ? options.settle_delay_s : 0.0;
+  return rule;
+}
+
 struct RestState {
   PtzPosition position;
   double since = 0;  // clock seconds, settle delay included

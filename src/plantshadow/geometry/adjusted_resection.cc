@@ -8,12 +8,12 @@
 #include <sstream>
 
 #include <ceres/ceres.h>
-#include <ceres/rotation.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include "plantshadow/core/units.h"
+#include "plantshadow/geometry/bearing_residual.h"
 #include "plantshadow/geometry/p3p.h"
 #include "plantshadow/geometry/umeyama.h"
 
@@ -183,17 +183,7 @@ struct CeresBlockCost {
   const Prepared* prep;
   template <typename T>
   bool operator()(const T* omega, const T* centre, const T* x, T* r) const {
-    const T d[3] = {x[0] - centre[0], x[1] - centre[1], x[2] - centre[2]};
-    const T neg[3] = {-omega[0], -omega[1], -omega[2]};
-    T q[3];
-    ceres::AngleAxisRotatePoint(neg, d, q);  // Exp(-omega) d
-    T p[3];
-    for (int a = 0; a < 3; ++a) p[a] = (*rotation0)(0, a) * q[0] + (*rotation0)(1, a) * q[1] + (*rotation0)(2, a) * q[2];
-    const T norm = ceres::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-    for (int c = 0; c < 2; ++c) {
-      const Eigen::Vector3d e = prep->tangent.basis.col(c);
-      r[c] = (e.x() * p[0] + e.y() * p[1] + e.z() * p[2]) / (norm * prep->tangent.sigma(c));
-    }
+    NormalisedBearingResidual(*rotation0, prep->tangent, omega, centre, x, r);
     for (int a = 0; a < 3; ++a) r[2 + a] = (x[a] - prep->survey(a)) * prep->inv_sigma(a);
     return true;
   }

@@ -132,6 +132,54 @@ std::string ShadowToJson(const Shadow& s) {
   return j.dump(2) + "\n";
 }
 
+namespace {
+
+// A camera pose: `translation` and a unit `quaternion_wxyz` (identity after an error).
+Rigid3d ReadCameraPose(JsonReader& r, const json& j, const std::string& path) {
+  const auto t = r.Vector<3>(j, path, "translation");
+  const auto q = r.Vector<4>(j, path, "quaternion_wxyz");
+  if (!r.error() && std::abs(q.norm() - 1.0) > 1e-6) r.Fail(path + ".quaternion_wxyz", "expected a unit quaternion");
+  if (r.error()) return Rigid3d();
+  return Rigid3d(Eigen::Quaterniond(q(0), q(1), q(2), q(3)), t);
+}
+
+FacilityResult ReadFacilityResult(JsonReader& r, const json& jf, const std::string& path) {
+  FacilityResult f;
+  f.id = r.String(jf, path, "id");
+  f.name = r.String(jf, path, "name");
+  f.kind = r.String(jf, path, "kind");
+  f.tag_id = r.Int(jf, path, "tag_id");
+  f.found = r.Bool(jf, path, "found");
+  f.observations = r.Int(jf, path, "observations");
+  f.plant_from_facility = ReadPose(r, jf, path, "pose");
+  f.plant_from_marker = ReadPose(r, jf, path, "marker_pose");
+  f.covariance = r.Matrix<3, 3>(jf, path, "covariance_x_y_yaw");
+  if (jf.contains("cameras")) {  // joint solves only
+    if (const json* cs = r.Array(jf, path, "cameras")) {
+      for (size_t k = 0; k < cs->size() && !r.error(); ++k) {
+        if (!(*cs)[k].is_string()) r.Fail(path + ".cameras[" + std::to_string(k) + "]", "expected a camera id");
+        else f.cameras.push_back((*cs)[k].get<std::string>());
+      }
+    }
+  }
+  f.height = ReadHeight(r, jf, path);
+  return f;
+}
+
+LandmarkResult ReadLandmarkResult(JsonReader& r, const json& jl, const std::string& path) {
+  LandmarkResult l;
+  l.id = r.String(jl, path, "id");
+  l.tag_id = r.Int(jl, path, "tag_id");
+  l.found = r.Bool(jl, path, "found");
+  l.rejected = r.Bool(jl, path, "rejected");
+  l.residual = DegToRad(r.Number(jl, path, "residual_deg"));
+  l.normalized_residual = r.Number(jl, path, "normalized_residual");
+  l.message = r.String(jl, path, "message");
+  return l;
+}
+
+}  // namespace
+
 Result<Shadow> ShadowFromJson(const std::string& text, const std::string& source) {
   auto parsed = ParseRecord(text, kLayoutRecord, source);
   if (!parsed.ok()) return parsed.error();
@@ -146,52 +194,16 @@ Result<Shadow> ShadowFromJson(const std::string& text, const std::string& source
   s.strategy = r.String(j, "$", "strategy");
   s.camera_seconds = r.Number(j, "$", "camera_seconds");
   if (const json* cam = r.Field(j, "$", "plant_from_camera")) {
-    const auto t = r.Vector<3>(*cam, "$.plant_from_camera", "translation");
-    const auto q = r.Vector<4>(*cam, "$.plant_from_camera", "quaternion_wxyz");
-    if (!r.error() && std::abs(q.norm() - 1.0) > 1e-6) r.Fail("$.plant_from_camera.quaternion_wxyz", "expected a unit quaternion");
-    s.plant_from_camera = Rigid3d(Eigen::Quaterniond(q(0), q(1), q(2), q(3)), t);
+    s.plant_from_camera = ReadCameraPose(r, *cam, "$.plant_from_camera");
     s.camera_covariance = r.Matrix<6, 6>(*cam, "$.plant_from_camera", "covariance");
   }
   if (const json* fs = r.Array(j, "$", "facilities")) {
-    for (size_t i = 0; i < fs->size(); ++i) {
-      const json& jf = (*fs)[i];
-      const std::string path = "$.facilities[" + std::to_string(i) + "]";
-      FacilityResult f;
-      f.id = r.String(jf, path, "id");
-      f.name = r.String(jf, path, "name");
-      f.kind = r.String(jf, path, "kind");
-      f.tag_id = r.Int(jf, path, "tag_id");
-      f.found = r.Bool(jf, path, "found");
-      f.observations = r.Int(jf, path, "observations");
-      f.plant_from_facility = ReadPose(r, jf, path, "pose");
-      f.plant_from_marker = ReadPose(r, jf, path, "marker_pose");
-      f.covariance = r.Matrix<3, 3>(jf, path, "covariance_x_y_yaw");
-      if (jf.contains("cameras")) {  // joint solves only
-        if (const json* cs = r.Array(jf, path, "cameras")) {
-          for (size_t k = 0; k < cs->size() && !r.error(); ++k) {
-            if (!(*cs)[k].is_string()) r.Fail(path + ".cameras[" + std::to_string(k) + "]", "expected a camera id");
-            else f.cameras.push_back((*cs)[k].get<std::string>());
-          }
-        }
-      }
-      f.height = ReadHeight(r, jf, path);
-      s.facilities.push_back(f);
-    }
+    for (size_t i = 0; i < fs->size(); ++i)
+      s.facilities.push_back(ReadFacilityResult(r, (*fs)[i], "$.facilities[" + std::to_string(i) + "]"));
   }
   if (const json* ls = r.Array(j, "$", "landmarks")) {
-    for (size_t i = 0; i < ls->size(); ++i) {
-      const json& jl = (*ls)[i];
-      const std::string path = "$.landmarks[" + std::to_string(i) + "]";
-      LandmarkResult l;
-      l.id = r.String(jl, path, "id");
-      l.tag_id = r.Int(jl, path, "tag_id");
-      l.found = r.Bool(jl, path, "found");
-      l.rejected = r.Bool(jl, path, "rejected");
-      l.residual = DegToRad(r.Number(jl, path, "residual_deg"));
-      l.normalized_residual = r.Number(jl, path, "normalized_residual");
-      l.message = r.String(jl, path, "message");
-      s.landmarks.push_back(l);
-    }
+    for (size_t i = 0; i < ls->size(); ++i)
+      s.landmarks.push_back(ReadLandmarkResult(r, (*ls)[i], "$.landmarks[" + std::to_string(i) + "]"));
   }
   if (j.contains("cameras")) {  // joint solves only
     if (const json* cs = r.Array(j, "$", "cameras")) {
@@ -201,11 +213,8 @@ Result<Shadow> ShadowFromJson(const std::string& text, const std::string& source
         ShadowCamera c;
         c.id = r.String(jc, path, "id");
         c.camera = r.String(jc, path, "camera");
-        const auto t = r.Vector<3>(jc, path, "translation");
-        const auto q = r.Vector<4>(jc, path, "quaternion_wxyz");
-        if (!r.error() && std::abs(q.norm() - 1.0) > 1e-6) r.Fail(path + ".quaternion_wxyz", "expected a unit quaternion");
+        c.plant_from_camera = ReadCameraPose(r, jc, path);
         if (r.error()) break;
-        c.plant_from_camera = Rigid3d(Eigen::Quaterniond(q(0), q(1), q(2), q(3)), t);
         c.covariance = r.Matrix<6, 6>(jc, path, "covariance");
         s.cameras.push_back(c);
       }

@@ -1,7 +1,6 @@
 #include "plantshadow/survey/joint_solver.h"
 
 #include <ceres/ceres.h>
-#include <ceres/rotation.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +12,7 @@
 
 #include "plantshadow/core/units.h"
 #include "plantshadow/geometry/adjusted_resection.h"
+#include "plantshadow/geometry/bearing_residual.h"
 #include "plantshadow/model/truth_shadow.h"
 #include "plantshadow/model/view_geometry.h"
 #include "plantshadow/plant/cameras.h"
@@ -66,17 +66,7 @@ struct JointBearingCost {
   BearingTangent tangent;
   template <typename T>
   bool operator()(const T* delta, const T* centre, const T* x, T* r) const {
-    const T d[3] = {x[0] - centre[0], x[1] - centre[1], x[2] - centre[2]};
-    const T neg[3] = {-delta[0], -delta[1], -delta[2]};
-    T q[3];
-    ceres::AngleAxisRotatePoint(neg, d, q);  // Exp(-delta) d
-    T p[3];
-    for (int a = 0; a < 3; ++a) p[a] = (*rotation0)(0, a) * q[0] + (*rotation0)(1, a) * q[1] + (*rotation0)(2, a) * q[2];
-    const T norm = ceres::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-    for (int c = 0; c < 2; ++c) {
-      const Eigen::Vector3d e = tangent.basis.col(c);
-      r[c] = (e.x() * p[0] + e.y() * p[1] + e.z() * p[2]) / (norm * tangent.sigma(c));
-    }
+    NormalisedBearingResidual(*rotation0, tangent, delta, centre, x, r);
     return true;
   }
 };

@@ -178,6 +178,45 @@ Status AprilTagDetectorOptions::Check() const {
   return Status::Ok();
 }
 
+namespace {
+
+// The regions libapriltag searches: the whole frame, or the request's regions
+// clipped to it (smaller than min_region_px: left out), each origin widened onto
+// the full frame's tile grid, so that libapriltag sees the tag's pixels in the
+// same decimation phase and threshold tiles as in a full-frame detection and
+// fits the same quad.
+std::vector<cv::Rect> SearchRegions(const cv::Size& size, const DetectRequest& request, double decimate,
+                                    int min_region_px) {
+  const cv::Rect whole(0, 0, size.width, size.height);
+  if (request.regions.empty()) return {whole};
+  std::vector<cv::Rect> regions;
+  const int grid = TileGridPx(decimate);
+  for (const cv::Rect& r : request.regions) {
+    cv::Rect clipped = r & whole;
+    if (clipped.width < min_region_px || clipped.height < min_region_px) continue;
+    const int x0 = clipped.x / grid * grid, y0 = clipped.y / grid * grid;
+    regions.push_back(cv::Rect(x0, y0, clipped.x + clipped.width - x0, clipped.y + clipped.height - y0));
+  }
+  return regions;
+}
+
+// The same tag found again by a later, overlapping region: keep the earlier one.
+void DropTagsSeenInEarlierRegions(size_t first_of_region, std::vector<TagDetection>* out) {
+  std::vector<TagDetection>& all = *out;
+  std::vector<TagDetection> kept(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(first_of_region));
+  for (size_t i = first_of_region; i < all.size(); ++i) {
+    bool duplicate = false;
+    for (size_t j = 0; j < first_of_region && !duplicate; ++j) {
+      duplicate = all[j].family == all[i].family && all[j].id == all[i].id &&
+                  (all[j].centre - all[i].centre).norm() < kSameTagPx;
+    }
+    if (!duplicate) kept.push_back(std::move(all[i]));
+  }
+  all = std::move(kept);
+}
+
+}  // namespace
+
 Status DetectRequest::Check() const {
   if (quad_decimate != 0.0 && (!(quad_decimate >= 1.0) || !std::isfinite(quad_decimate))) {
     return MakeError(ErrorCode::kInvalidArgument, "detect request: quad_decimate = " +
@@ -280,23 +319,7 @@ Result<std::vector<TagDetection>> AprilTagDetector::Detect(const cv::Mat& image,
   } else {
     grey = image;  // no copy
   }
-  const cv::Rect whole(0, 0, grey.cols, grey.rows);
-  std::vector<cv::Rect> regions;
-  if (request.regions.empty()) {
-    regions.push_back(whole);
-  } else {
-    const int grid = TileGridPx(decimate);
-    for (const cv::Rect& r : request.regions) {
-      cv::Rect clipped = r & whole;
-      if (clipped.width < min_region_px || clipped.height < min_region_px) continue;
-      // Widen the origin onto the full frame's tile grid: libapriltag then sees
-      // the tag's pixels in the same decimation phase and threshold tiles as in
-      // a full-frame detection, and fits the same quad.
-      const int x0 = clipped.x / grid * grid, y0 = clipped.y / grid * grid;
-      clipped = cv::Rect(x0, y0, clipped.x + clipped.width - x0, clipped.y + clipped.height - y0);
-      regions.push_back(clipped);
-    }
-  }
+  const std::vector<cv::Rect> regions = SearchRegions(grey.size(), request, decimate, min_region_px);
 
   // One threshold for the whole frame, so a region sees the tiles a full-frame detection sees.
   RegionSettings settings;
@@ -327,19 +350,7 @@ Result<std::vector<TagDetection>> AprilTagDetector::Detect(const cv::Mat& image,
       ConvertDetections(detections, Eigen::Vector2d(region.x, region.y), grey, impl_->options,
                         impl_->linearise ? &impl_->to_linear : nullptr, settings, out);
       apriltag_detections_destroy(detections);
-      // The same tag from an earlier, overlapping region: keep the earlier one.
-      if (regions.size() > 1) {
-        std::vector<TagDetection> kept(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(first_of_region));
-        for (size_t i = first_of_region; i < out.size(); ++i) {
-          bool duplicate = false;
-          for (size_t j = 0; j < first_of_region && !duplicate; ++j) {
-            duplicate = out[j].family == out[i].family && out[j].id == out[i].id &&
-                        (out[j].centre - out[i].centre).norm() < kSameTagPx;
-          }
-          if (!duplicate) kept.push_back(std::move(out[i]));
-        }
-        out = std::move(kept);
-      }
+      if (regions.size() > 1) DropTagsSeenInEarlierRegions(first_of_region, &out);
     }
   }
   std::sort(out.begin(), out.end(), [](const TagDetection& a, const TagDetection& b) {

@@ -4,11 +4,11 @@
 #include <openssl/evp.h>
 
 #include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <thread>
 
+#include "plantshadow/core/ascii.h"
 #include "plantshadow/camera/camera_uri.h"
 #include "plantshadow/camera/http/http_digest.h"
 #include "plantshadow/core/log.h"
@@ -33,17 +33,12 @@ std::size_t WriteHeader(char* data, std::size_t size, std::size_t count, void* u
 
 long Millis(double seconds) { return static_cast<long>(std::lround(seconds * 1000.0)); }
 
-std::string LowerCase(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 // The values of every header line named `name` (case-insensitive).
 std::vector<std::string> HeaderValues(const std::vector<std::string>& lines, const std::string& name) {
   std::vector<std::string> out;
-  const std::string want = LowerCase(name) + ":";
+  const std::string want = AsciiLower(name) + ":";
   for (const std::string& line : lines) {
-    if (line.size() < want.size() || LowerCase(line.substr(0, want.size())) != want) continue;
+    if (line.size() < want.size() || AsciiLower(line.substr(0, want.size())) != want) continue;
     std::string value = line.substr(want.size());
     const std::size_t first = value.find_first_not_of(" \t");
     out.push_back(first == std::string::npos ? "" : value.substr(first));

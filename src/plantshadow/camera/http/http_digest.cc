@@ -7,19 +7,15 @@
 #include <cstdio>
 #include <map>
 
+#include "plantshadow/core/ascii.h"
+
 namespace plantshadow {
 namespace {
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
 
 bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
 
 std::optional<DigestAlgorithm> AlgorithmFromName(const std::string& name) {
-  const std::string n = Lower(name);
+  const std::string n = AsciiLower(name);
   if (n.empty() || n == "md5") return DigestAlgorithm::kMd5;
   if (n == "md5-sess") return DigestAlgorithm::kMd5Sess;
   if (n == "sha-256") return DigestAlgorithm::kSha256;
@@ -61,7 +57,7 @@ void SplitChallenges(std::string_view s, std::vector<RawChallenge>& out) {
     while (i < s.size() && (IsSpace(s[i]) || s[i] == ',')) ++i;
     const std::size_t start = i;
     while (i < s.size() && !IsSpace(s[i]) && s[i] != '=' && s[i] != ',') ++i;
-    const std::string token = Lower(s.substr(start, i - start));
+    const std::string token = AsciiLower(s.substr(start, i - start));
     if (token.empty()) {
       if (i < s.size()) ++i;  // a stray '=': skip it
       continue;
@@ -187,7 +183,7 @@ AuthenticateHeaders ParseWwwAuthenticate(const std::vector<std::string>& values)
     if (r.params.count("opaque") != 0) c.opaque = r.params["opaque"];
     c.algorithm = *algorithm;
     // qop is a quoted, comma-separated list ("auth,auth-int").
-    const std::string qop = Lower(r.params["qop"]);
+    const std::string qop = AsciiLower(r.params["qop"]);
     std::size_t at = 0;
     while (at <= qop.size()) {
       std::size_t end = qop.find(',', at);
@@ -199,8 +195,8 @@ AuthenticateHeaders ParseWwwAuthenticate(const std::vector<std::string>& values)
       if (item == "auth-int") c.qop_auth_int = true;
       at = end + 1;
     }
-    c.stale = Lower(r.params["stale"]) == "true";
-    c.userhash = Lower(r.params["userhash"]) == "true";
+    c.stale = AsciiLower(r.params["stale"]) == "true";
+    c.userhash = AsciiLower(r.params["userhash"]) == "true";
     out.digest.push_back(std::move(c));
   }
   return out;
@@ -279,7 +275,7 @@ std::string UrlOrigin(std::string_view url) {
   std::size_t at = url.find("://");
   at = at == std::string_view::npos ? 0 : at + 3;
   const std::size_t end = url.find_first_of("/?#", at);
-  return Lower(url.substr(0, end == std::string_view::npos ? url.size() : end));
+  return AsciiLower(url.substr(0, end == std::string_view::npos ? url.size() : end));
 }
 
 }  // namespace plantshadow

@@ -369,12 +369,7 @@ Status OnvifCamera::WaitUntilIdle(double timeout_s) {
 }
 
 Status OnvifCamera::WaitForRest(double timeout_s, bool settle) {
-  RestRule rule;
-  rule.start_timeout_s = options_.motion_start_timeout_s;
-  rule.poll_interval_s = options_.poll_interval_s;
-  rule.tolerance_deg = options_.position_tolerance_deg;
-  rule.stall_polls = options_.stall_polls;
-  rule.settle_delay_s = settle ? options_.settle_delay_s : 0.0;
+  const RestRule rule = RestRuleFrom(options_, settle);
   std::optional<PtzPosition> reachable = target_;
   if (reachable) {
     const double lo = std::min(options_.limits.min_zoom, options_.limits.max_zoom);

@@ -438,6 +438,93 @@ Status RendererOptions::Check() const {
   return Status::Ok();
 }
 
+namespace {
+
+// The sensor's part of the imaging chain on the blurred linear light: the
+// frame's exposure gain (seeded by frame_key), the lighting contrast, clipping
+// at full scale and the camera response (encode_lut; empty: linear), then
+// sensor noise on the encoded value, to 8 bits.
+void Expose(const cv::Mat1f& blurred, const ImagingModel& imaging, const std::vector<float>& encode_lut,
+            std::uint64_t frame_key, cv::Mat1b& out) {
+  std::mt19937_64 frame_rng(frame_key);
+  std::uniform_real_distribution<double> gain_dist(1.0 - imaging.exposure_variation, 1.0 + imaging.exposure_variation);
+  const float gain = static_cast<float>(gain_dist(frame_rng) * imaging.exposure);
+  const auto contrast = static_cast<float>(imaging.contrast);
+  const auto veil = static_cast<float>((1.0 - imaging.contrast) * 127.5);
+  const bool encode = !encode_lut.empty();
+  const float* lut = encode_lut.data();
+  const auto lut_last = static_cast<float>(encode_lut.size() > 0 ? encode_lut.size() - 2 : 0);
+  // Irwin-Hall: the sum of four U(0, 1) (here four 16-bit uniforms of one
+  // 64-bit draw) has mean 2 and variance 1/3.
+  const float noise_scale = static_cast<float>(imaging.noise_sigma * std::sqrt(3.0)) / 65536.0f;
+  cv::parallel_for_(
+      cv::Range(0, blurred.rows),
+      [&](const cv::Range& rows) {
+        for (int v = rows.start; v < rows.end; ++v) {
+          std::uint64_t state = SplitMix64(frame_key ^ (static_cast<std::uint64_t>(v) * 0x9e3779b97f4a7c15ull));
+          const float* in = blurred.ptr<float>(v);
+          unsigned char* o = out.ptr<unsigned char>(v);
+          for (int u = 0; u < blurred.cols; ++u) {
+            state = SplitMix64(state);
+            const float sum = static_cast<float>(state & 0xffffu) + static_cast<float>((state >> 16) & 0xffffu) +
+                              static_cast<float>((state >> 32) & 0xffffu) + static_cast<float>(state >> 48);
+            const float noise = (sum - 2.0f * 65536.0f) * noise_scale;
+            float light = gain * (contrast * in[u] + veil);
+            if (encode) {
+              // Clipped at full scale, then the response (linear interpolation in the table).
+              const float x = std::clamp(light * kEncodeSteps, 0.0f, lut_last);
+              const auto i = static_cast<std::size_t>(x);
+              light = lut[i] + (x - static_cast<float>(i)) * (lut[i + 1] - lut[i]);
+            }
+            o[u] = cv::saturate_cast<unsigned char>(light + noise);
+          }
+        }
+      },
+      16);
+}
+
+// No corner of the tag's outer square in the image: it is in the frame only if
+// it covers the image centre (a tag larger than the view). Edge-crossing cases
+// without a corner inside are left out (rare: a thin sliver at the border).
+bool CoversImageCentre(const Eigen::Vector2d (&outer)[4], int width, int height) {
+  const Eigen::Vector2d c(0.5 * (width - 1), 0.5 * (height - 1));
+  int sign = 0;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector2d e = outer[(i + 1) % 4] - outer[i];
+    const Eigen::Vector2d w = c - outer[i];
+    const int s_i = e.x() * w.y() - e.y() * w.x() > 0.0 ? 1 : -1;
+    if (sign == 0) sign = s_i;
+    if (s_i != sign) return false;
+  }
+  return true;
+}
+
+// How many points of a grid x grid lattice over the tag's outer square no box hides from
+// the camera centre (a point counts as hidden by a box 3 mm or more before it).
+int VisibleGridPoints(const SceneTag& tag, const Eigen::Vector3d& camera_centre, const std::vector<SceneBox>& boxes,
+                      int grid) {
+  const double ho = 0.5 * tag.outer_edge;
+  int visible = 0;
+  for (int j = 0; j < grid; ++j) {
+    for (int i = 0; i < grid; ++i) {
+      const Eigen::Vector3d x_in_tag((2.0 * i / (grid - 1) - 1.0) * ho, (2.0 * j / (grid - 1) - 1.0) * ho, 0.0);
+      const Eigen::Vector3d d = tag.plant_from_tag * x_in_tag - camera_centre;
+      const double t_tag = 1.0 - 0.003 / d.norm();
+      bool blocked = false;
+      for (const SceneBox& box : boxes) {
+        if (IntersectBox(box, camera_centre, d) < t_tag) {
+          blocked = true;
+          break;
+        }
+      }
+      if (!blocked) ++visible;
+    }
+  }
+  return visible;
+}
+
+}  // namespace
+
 SceneRenderer::SceneRenderer(Scene scene, const ImagingModel& imaging, unsigned seed, RendererOptions options)
     : scene_(std::move(scene)), imaging_(imaging), seed_(seed), options_(options) {
   PS_CHECK(CheckImagingModel(imaging_).ok(), "imaging model must pass CheckImagingModel()");
@@ -496,42 +583,7 @@ cv::Mat SceneRenderer::Render(const RenderView& view) const {
   }
   if (view.motion_blur_px.norm() >= kMinMotionBlurPx) ApplyMotionBlur(blurred, view.motion_blur_px);
   const std::uint64_t frame_key = SplitMix64(SplitMix64(seed_) ^ SplitMix64(view.frame_index + 0x51ull));
-  std::mt19937_64 frame_rng(frame_key);
-  std::uniform_real_distribution<double> gain_dist(1.0 - imaging_.exposure_variation,
-                                                   1.0 + imaging_.exposure_variation);
-  const float gain = static_cast<float>(gain_dist(frame_rng) * imaging_.exposure);
-  const auto contrast = static_cast<float>(imaging_.contrast);
-  const auto veil = static_cast<float>((1.0 - imaging_.contrast) * 127.5);
-  const bool encode = !encode_lut_.empty();
-  const float* lut = encode_lut_.data();
-  const auto lut_last = static_cast<float>(encode_lut_.size() > 0 ? encode_lut_.size() - 2 : 0);
-  // Irwin-Hall: the sum of four U(0, 1) (here four 16-bit uniforms of one
-  // 64-bit draw) has mean 2 and variance 1/3.
-  const float noise_scale = static_cast<float>(imaging_.noise_sigma * std::sqrt(3.0)) / 65536.0f;
-  cv::parallel_for_(
-      cv::Range(0, g.height),
-      [&](const cv::Range& rows) {
-        for (int v = rows.start; v < rows.end; ++v) {
-          std::uint64_t state = SplitMix64(frame_key ^ (static_cast<std::uint64_t>(v) * 0x9e3779b97f4a7c15ull));
-          const float* in = blurred.ptr<float>(v);
-          unsigned char* o = out.ptr<unsigned char>(v);
-          for (int u = 0; u < g.width; ++u) {
-            state = SplitMix64(state);
-            const float sum = static_cast<float>(state & 0xffffu) + static_cast<float>((state >> 16) & 0xffffu) +
-                              static_cast<float>((state >> 32) & 0xffffu) + static_cast<float>(state >> 48);
-            const float noise = (sum - 2.0f * 65536.0f) * noise_scale;
-            float light = gain * (contrast * in[u] + veil);
-            if (encode) {
-              // Clipped at full scale, then the response (linear interpolation in the table).
-              const float x = std::clamp(light * kEncodeSteps, 0.0f, lut_last);
-              const auto i = static_cast<std::size_t>(x);
-              light = lut[i] + (x - static_cast<float>(i)) * (lut[i + 1] - lut[i]);
-            }
-            o[u] = cv::saturate_cast<unsigned char>(light + noise);
-          }
-        }
-      },
-      16);
+  Expose(blurred, imaging_, encode_lut_, frame_key, out);
   std::vector<unsigned char> jpeg;
   cv::imencode(".jpg", out, jpeg, {cv::IMWRITE_JPEG_QUALITY, imaging_.jpeg_quality});
   return cv::imdecode(jpeg, cv::IMREAD_GRAYSCALE);
@@ -571,44 +623,13 @@ std::vector<TagTruth> SceneRenderer::Truth(const RenderView& view) const {
       touches_image = touches_image || inside;
     }
     if (!ok) continue;
-    if (!touches_image) {
-      // No corner inside: still in the frame only if the tag covers the image centre
-      // (a tag larger than the view). Edge-crossing cases without a corner inside are
-      // left out (rare: a thin sliver of a tag at the border).
-      const Eigen::Vector2d c(0.5 * (g.width - 1), 0.5 * (g.height - 1));
-      int sign = 0;
-      bool covers = true;
-      for (int i = 0; i < 4; ++i) {
-        const Eigen::Vector2d e = outer[(i + 1) % 4] - outer[i];
-        const Eigen::Vector2d w = c - outer[i];
-        const int s_i = e.x() * w.y() - e.y() * w.x() > 0.0 ? 1 : -1;
-        if (sign == 0) sign = s_i;
-        covers = covers && s_i == sign;
-      }
-      if (!covers) continue;
-    }
+    if (!touches_image && !CoversImageCentre(outer, g.width, g.height)) continue;
     truth.min_edge_px = std::numeric_limits<double>::infinity();
     for (int i = 0; i < 4; ++i) {
       truth.min_edge_px = std::min(truth.min_edge_px, (truth.corners[(i + 1) % 4] - truth.corners[i]).norm());
     }
-    int visible = 0;
     constexpr int kGrid = 7;
-    for (int j = 0; j < kGrid; ++j) {
-      for (int i = 0; i < kGrid; ++i) {
-        const Eigen::Vector3d x_in_tag((2.0 * i / (kGrid - 1) - 1.0) * ho, (2.0 * j / (kGrid - 1) - 1.0) * ho, 0.0);
-        const Eigen::Vector3d x = tag.plant_from_tag * x_in_tag;
-        const Eigen::Vector3d d = x - g.centre;
-        const double t_tag = 1.0 - 0.003 / d.norm();  // 3 mm before the tag
-        bool blocked = false;
-        for (const SceneBox& box : scene_.boxes) {
-          if (IntersectBox(box, g.centre, d) < t_tag) {
-            blocked = true;
-            break;
-          }
-        }
-        if (!blocked) ++visible;
-      }
-    }
+    const int visible = VisibleGridPoints(tag, g.centre, scene_.boxes, kGrid);
     truth.visible_fraction = static_cast<double>(visible) / (kGrid * kGrid);
     if (visible == 0) continue;
     truth.occluded = visible < kGrid * kGrid;

@@ -1,28 +1,18 @@
 #include "plantshadow/camera/vapix/mjpeg_parser.h"
 
 #include <algorithm>
-#include <cctype>
 #include <utility>
+
+#include "plantshadow/core/ascii.h"
 
 namespace plantshadow {
 namespace {
 
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
 
 }  // namespace
 
 Result<std::string> BoundaryFromContentType(std::string_view content_type) {
-  const std::string lower = Lower(content_type);
+  const std::string lower = AsciiLower(content_type);
   if (lower.find("multipart/") == std::string::npos) {
     return MakeError(ErrorCode::kProtocol, "MJPEG stream: Content-Type '" + std::string(content_type) +
                                                "' is not multipart/x-mixed-replace");
@@ -43,7 +33,7 @@ Result<std::string> BoundaryFromContentType(std::string_view content_type) {
     boundary = std::string(rest.substr(1, close - 1));
   } else {
     const std::size_t end = rest.find_first_of("; \t\r\n");
-    boundary = std::string(Trim(rest.substr(0, end)));
+    boundary = std::string(TrimAsciiSpace(rest.substr(0, end)));
   }
   if (boundary.empty() || boundary.size() > 200) {
     return MakeError(ErrorCode::kProtocol, "MJPEG stream: boundary in Content-Type '" + std::string(content_type) +
@@ -149,7 +139,7 @@ bool MjpegParser::StepHeaders() {
   while (line_start <= block.size()) {
     std::size_t line_end = block.find('\n', line_start);
     if (line_end == std::string_view::npos) line_end = block.size();
-    const std::string_view line = Trim(block.substr(line_start, line_end - line_start));
+    const std::string_view line = TrimAsciiSpace(block.substr(line_start, line_end - line_start));
     line_start = line_end + 1;
     if (first_line) {  // the remainder of the delimiter line (transport padding)
       first_line = false;
@@ -157,8 +147,8 @@ bool MjpegParser::StepHeaders() {
     }
     const std::size_t colon = line.find(':');
     if (colon == std::string_view::npos) continue;
-    const std::string name = Lower(Trim(line.substr(0, colon)));
-    const std::string_view value = Trim(line.substr(colon + 1));
+    const std::string name = AsciiLower(TrimAsciiSpace(line.substr(0, colon)));
+    const std::string_view value = TrimAsciiSpace(line.substr(colon + 1));
     if (name == "content-type") {
       part_type_ = std::string(value);
     } else if (name == "content-length") {

@@ -66,12 +66,7 @@ Status VapixCamera::MoveAbsolute(const PtzPosition& target, double speed) {
 Status VapixCamera::WaitUntilIdle(double timeout_s) { return WaitForRest(timeout_s, true); }
 
 Status VapixCamera::WaitForRest(double timeout_s, bool settle) {
-  RestRule rule;
-  rule.start_timeout_s = options_.motion_start_timeout_s;
-  rule.poll_interval_s = options_.poll_interval_s;
-  rule.tolerance_deg = options_.position_tolerance_deg;
-  rule.stall_polls = options_.stall_polls;
-  rule.settle_delay_s = settle ? options_.settle_delay_s : 0.0;
+  const RestRule rule = RestRuleFrom(options_, settle);
   // The camera reaches the target's zoom as a whole step within 1..9999 (VapixMovePath).
   std::optional<PtzPosition> reachable = target_;
   if (reachable) reachable->zoom = std::clamp(std::round(reachable->zoom), 1.0, 9999.0);
