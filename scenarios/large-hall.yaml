@@ -1771,6 +1771,9 @@ facilities:
     expected_pose: {x: 57, y: 37.6, yaw_deg: 90}
 simulation:
   seed: 11
+  # A real hall: a finished floor within 85 % of DIN 18202 Table 3 row 3's limits
+  # (the plant file above states row 3, nothing surveyed).
+  floor: {tolerance: din18202-row3, seed: 11, fill: 0.85}
   camera: {x: 30.4, y: 19.6, z: 9.2, roll_deg: 179.5, pitch_deg: 0.4, yaw_deg: 112.0}
   facilities:
     F001: {x: 2.397, y: 2.417, yaw_deg: -0.5272}

@@ -210,6 +210,9 @@ facilities:
 amr: {width: 0.6, length: 0.9, safety_margin: 0.1}
 simulation:
   seed: 7
+  # A real hall: a finished floor within 85 % of DIN 18202 Table 3 row 3's limits
+  # (the plant file above states row 3, nothing surveyed).
+  floor: {tolerance: din18202-row3, seed: 7, fill: 0.85}
   # 0.4 m below the ceiling; roll/pitch off level by ~0.9 deg, pan 0 toward -57 deg.
   camera: {x: 12.41, y: 9.23, z: 5.6, roll_deg: 179.25, pitch_deg: -0.62, yaw_deg: -57.3}
   facilities:

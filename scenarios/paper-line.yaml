@@ -92,6 +92,9 @@ facilities:
     expected_pose: {x: 13.5, y: 19.25, yaw_deg: 180}
 simulation:
   seed: 42
+  # A real hall: a finished floor within 85 % of DIN 18202 Table 3 row 3's limits
+  # (the plant file above states row 3, nothing surveyed).
+  floor: {tolerance: din18202-row3, seed: 42, fill: 0.85}
   # Hanging 7 m up near the middle; a small mounting tilt (~0.8 deg) and a
   # non-trivial yaw of pan 0. roll 180 = looking down (C's +z down).
   camera: {x: 15.12, y: 10.07, z: 7.03, roll_deg: 179.4, pitch_deg: 0.55, yaw_deg: 37.5}

@@ -4600,6 +4600,9 @@ amr:
   safety_margin: 0.1
 simulation:
   seed: 15
+  # A real hall: a finished floor within 85 % of DIN 18202 Table 3 row 3's limits
+  # (the plant file above states row 3, nothing surveyed).
+  floor: {tolerance: din18202-row3, seed: 15, fill: 0.85}
   cameras:
     CAM1: {x: 20.03, y: 14.98, z: 9.2, roll_deg: 179.6, pitch_deg: 0.3, yaw_deg: 12}
     CAM2: {x: 59.97, y: 15.02, z: 9.4, roll_deg: 180.3, pitch_deg: -0.2, yaw_deg: -61}

@@ -156,6 +156,9 @@ def main():
     assert n >= 200, n
     w("simulation:")
     w("  seed: 11")
+    w("  # A real hall: a finished floor within 85 % of DIN 18202 Table 3 row 3's limits")
+    w("  # (the plant file above states row 3, nothing surveyed).")
+    w("  floor: {tolerance: din18202-row3, seed: 11, fill: 0.85}")
     w(f"  camera: {{x: {fmt(CAMERA[0])}, y: {fmt(CAMERA[1])}, z: {fmt(CAMERA[2])}, "
       "roll_deg: 179.5, pitch_deg: 0.4, yaw_deg: 112.0}")
     write_true_facilities(w, truth)

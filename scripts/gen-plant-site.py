@@ -98,6 +98,9 @@ def main():
     w("  safety_margin: 0.1")
     w("simulation:")
     w("  seed: 15")
+    w("  # A real hall: a finished floor within 85 % of DIN 18202 Table 3 row 3's limits")
+    w("  # (the plant file above states row 3, nothing surveyed).")
+    w("  floor: {tolerance: din18202-row3, seed: 15, fill: 0.85}")
     w("  cameras:")
     for cid, x, y, z, roll, pitch, yaw in CAMERAS:
         w(f"    {cid}: {{x: {fmt(x)}, y: {fmt(y)}, z: {fmt(z)}, roll_deg: {fmt(roll)}, pitch_deg: {fmt(pitch)}, "

@@ -1,5 +1,8 @@
 #include "plantshadow/calibrate/reference_layout.h"
 
+#include <optional>
+
+#include "plantshadow/plant/hall_truth.h"
 #include "plantshadow/vision/tag_geometry.h"
 
 namespace plantshadow {
@@ -32,12 +35,17 @@ Result<ReferenceLayout> ReferenceLayoutFromPlant(const Plant& plant, const Refer
                                          "section): give it with --camera-pose X,Y,Z,ROLL_DEG,PITCH_DEG,YAW_DEG");
   }
   const std::array<Eigen::Vector3d, 4> in_tag = QuadCornersInTag(plant.markers);
+  // The truth as the virtual camera renders it (plant/hall_truth.h: the floor
+  // under each facility, a mark's tilt, each tag's printed scale).
+  std::optional<HallTruth> hall;
+  if (plant.simulation) hall.emplace(plant);
   auto add = [&](int tag_id, const std::string& owner, const Rigid3d& plant_from_tag) {
     ReferenceTag t;
     t.tag_id = tag_id;
     t.owner = owner;
     t.centre_in_plant = plant_from_tag.translation;
-    for (int i = 0; i < 4; ++i) t.corners_in_plant[static_cast<size_t>(i)] = plant_from_tag * in_tag[static_cast<size_t>(i)];
+    const double scale = hall ? hall->TagScale(tag_id) : 1.0;
+    for (size_t i = 0; i < 4; ++i) t.corners_in_plant[i] = plant_from_tag * (scale * in_tag[i]);
     layout.tags.push_back(t);
   };
   for (const Landmark& l : plant.landmarks) {
@@ -49,15 +57,11 @@ Result<ReferenceLayout> ReferenceLayoutFromPlant(const Plant& plant, const Refer
     add(l.tag_id, l.id, Rigid3d(l.plant_from_tag_rotation, position));
   }
   for (const Facility& f : plant.facilities) {
-    std::optional<PlanarPose> plant_from_facility;
-    if (plant.simulation) {
-      auto it = plant.simulation->plant_from_facility.find(f.id);
-      if (it != plant.simulation->plant_from_facility.end()) plant_from_facility = it->second;
-    } else if (options.marks_at_expected_pose) {
-      plant_from_facility = f.expected_plant_from_facility;
+    if (hall) {
+      if (hall->PlantFromFacility(f.id)) add(f.tag_id, f.id, hall->PlantFromMarker(f));
+    } else if (options.marks_at_expected_pose && f.expected_plant_from_facility) {
+      add(f.tag_id, f.id, f.expected_plant_from_facility->ToRigid() * f.facility_from_marker.ToRigid());
     }
-    if (!plant_from_facility) continue;
-    add(f.tag_id, f.id, plant_from_facility->ToRigid() * f.facility_from_marker.ToRigid());
   }
   if (layout.tags.empty())
     return MakeError(ErrorCode::kInvalidArgument, plant.source_path + ": no reference tag (no landmark, no placed mark)");

@@ -127,7 +127,12 @@ Result<ZoomStepSightings> SightAtZoom(PtzCamera& camera, const AprilTagDetector&
     }
     auto frame = camera.GrabFrame();
     if (!frame.ok()) return frame.error().WithContext("zoom calibration");
-    auto detections = detector.Detect(frame->image);
+    // At the widest steps the reference tags are ~18 px, which the decimated quad
+    // search loses on sRGB frames (a real camera's too): search at full resolution;
+    // a calibration has the time.
+    DetectRequest full_resolution;
+    full_resolution.quad_decimate = 1.0;
+    auto detections = detector.Detect(frame->image, full_resolution);
     if (!detections.ok()) return detections.error().WithContext("zoom calibration");
     step.width = frame->image.cols;
     step.height = frame->image.rows;

@@ -58,10 +58,7 @@ TEST(CalibrateZoom, RecoversTheVirtualCamerasFocalLengths) {
     EXPECT_NEAR(step.focal_px, truth, 0.01 * truth) << "zoom " << step.zoom;
     std::cout << "zoom " << step.zoom << ": f " << step.focal_px << " px, truth " << truth << " px ("
               << 100 * (step.focal_px / truth - 1) << " %), " << step.tags << " tags\n";
-    // At the widest step the reference tags are ~18 px: on sRGB frames, as a real
-    // camera's, blur lifts their thin black cells over the threshold and some are
-    // not decoded; the one seen (4 corners) still fits f within 1 %.
-    EXPECT_GE(step.tags, step.zoom == 1 ? 1 : 2) << "zoom " << step.zoom;
+    EXPECT_GE(step.tags, 2) << "zoom " << step.zoom;
   }
   // Between the rows the table interpolates linearly, as the sim's lens model is.
   const double truth = SimIntrinsicsAtZoom(plant.simulation->imaging, 3333).fx;
