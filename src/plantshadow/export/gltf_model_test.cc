@@ -12,6 +12,7 @@
 
 #include "plantshadow/export/exporter.h"
 #include "plantshadow/testing/export_test_util.h"
+#include "plantshadow/testing/npm_test_util.h"
 
 namespace plantshadow {
 namespace {
@@ -29,9 +30,11 @@ int Run(const std::string& cmd, std::string* output) {
 // Any trouble (no node, no npm, no network) fails the test: never a silent pass.
 void ExpectValidGlb(const std::filesystem::path& glb) {
   const auto node_dir = testing::SourceDir() / "tests" / "node";
-  if (!std::filesystem::exists(node_dir / "node_modules" / "gltf-validator")) {
+  {
     std::string out;
-    const int rc = Run("cd '" + node_dir.string() + "' && npm ci --no-audit --no-fund", &out);
+    const int rc = Run(npm_test::OnceUnderLock(node_dir.string(),
+                                               "( cd '" + node_dir.string() + "' && npm ci --no-audit --no-fund )"),
+                       &out);
     ASSERT_EQ(rc, 0) << "npm ci of the glTF validator failed (is npm installed and the registry reachable?):\n" << out;
   }
   std::string out;

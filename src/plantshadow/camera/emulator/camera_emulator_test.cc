@@ -19,6 +19,7 @@
 #include "plantshadow/camera/onvif/onvif_camera.h"
 #include "plantshadow/camera/onvif/onvif_soap.h"
 #include "plantshadow/camera/sim/sim_ptz_camera.h"
+#include "plantshadow/testing/npm_test_util.h"
 #include "plantshadow/testing/sim_test_plant.h"
 #include "plantshadow/camera/vapix/vapix_camera.h"
 #include "plantshadow/core/units.h"
@@ -442,16 +443,18 @@ TEST(CameraEmulatorPersonality, NewestCommandWinsAndDriversWaitForTheStart) {
   EXPECT_GT(camera.last_motion_start_s(), 0.15) << "the start delay was not waited for";
 }
 
-// The npm packages, installed once per test run into a build folder (the test's
-// working directory, or $PLANTSHADOW_NPM_CACHE). If npm fails, the tests fail.
+// The npm packages, installed once for all test processes into a build folder (the
+// test's working directory, or $PLANTSHADOW_NPM_CACHE; testing/npm_test_util.h).
+// If npm fails, the tests fail.
 const std::string& NpmClientsDir() {
   static const std::string dir = [] {
     const char* cache = std::getenv("PLANTSHADOW_NPM_CACHE");
     const std::string d = cache != nullptr && cache[0] != '\0'
                               ? std::string(cache) + "/onvif-clients"
                               : (std::filesystem::current_path() / "npm-onvif-clients").string();
-    const std::string install = "mkdir -p '" + d + "' && timeout 240 npm install --no-save --no-audit --no-fund "
-                                "--silent --prefix '" + d + "' onvif@~0.8.0 node-onvif@~0.1.7 > /dev/null 2>&1";
+    const std::string install = npm_test::OnceUnderLock(
+        d, "timeout 240 npm install --no-save --no-audit --no-fund --silent --prefix '" + d +
+               "' onvif@~0.8.0 node-onvif@~0.1.7 > /dev/null 2>&1");
     PS_CHECK(std::system(install.c_str()) == 0, "npm install of onvif and node-onvif failed into " + d);
     return d;
   }();
