@@ -24,10 +24,11 @@ constexpr double kSquareFloor = 0.005;
 // k / sqrt(L) and its angle σ k sqrt(12) / L^1.5 (a straight-line fit), so its
 // ends are 2 k / sqrt(L) off; k puts the ends of an edge of the quad's mean
 // length at `pixel_sigma`. The corners are the lines' intersections, and the
-// range's derivative by each line's offset and angle is taken numerically. A
-// tag seen face-on gets pixel_sigma per corner coordinate, as before; one seen
-// obliquely, with short edges meeting at sharp image angles, gets what its
-// geometry gives (up to 4 x more at 75 deg off the nadir on learning-factory).
+// range's derivative by each line's offset and angle is taken numerically. For
+// a tag seen face-on this is less than the per-corner model (pixel_sigma per
+// corner coordinate), which TagRangeOf keeps as the floor; for one seen
+// obliquely, with short edges meeting at sharp image angles, it is more
+// (1.2-3 x at 75 deg off the nadir: mark_height_test.cc, learning-factory).
 double RangeSigmaFromEdgeLines(const std::array<Eigen::Vector2d, 4>& px, double mean_edge, double pixel_sigma,
                                const std::function<double(const std::array<Eigen::Vector2d, 4>&)>& range_of) {
   struct Line {
@@ -98,7 +99,7 @@ Result<MeasuredQuad> TagRangeOf(const Observations& o, const TagObservation& t, 
     return r.ok() ? r->range : std::numeric_limits<double>::quiet_NaN();
   };
   const double sigma = RangeSigmaFromEdgeLines(t.corners, q.edge_px, q.pixel_sigma, range_of);
-  // Never below the corner model's own figure; NaN or infinite (a degenerate quad): keep that.
+  // Never below the corner model; a degenerate quad (NaN or infinite σ) keeps the corner model's.
   if (std::isfinite(sigma)) q.range.relative_sigma = std::max(q.range.relative_sigma, sigma / q.range.range);
   return q;
 }
