@@ -117,6 +117,11 @@ Result<ZoomStepSightings> SightAtZoom(PtzCamera& camera, const AprilTagDetector&
   const double offset = DegToRad(options.approach_offset_deg);
   ZoomStepSightings step;
   step.reported_zoom = target.zoom;
+  // At the widest steps the reference tags are ~18 px, which the decimated quad
+  // search loses on sRGB frames (a real camera's too): search at full resolution;
+  // a calibration has the time.
+  DetectRequest full_resolution;
+  full_resolution.quad_decimate = 1.0;
   for (int k = 0; k < options.frames_per_step; ++k) {
     if (k == 0) {  // enter from below; later frames are taken at rest without moving
       PS_RETURN_IF_ERROR(camera.MoveAbsolute(
@@ -127,11 +132,6 @@ Result<ZoomStepSightings> SightAtZoom(PtzCamera& camera, const AprilTagDetector&
     }
     auto frame = camera.GrabFrame();
     if (!frame.ok()) return frame.error().WithContext("zoom calibration");
-    // At the widest steps the reference tags are ~18 px, which the decimated quad
-    // search loses on sRGB frames (a real camera's too): search at full resolution;
-    // a calibration has the time.
-    DetectRequest full_resolution;
-    full_resolution.quad_decimate = 1.0;
     auto detections = detector.Detect(frame->image, full_resolution);
     if (!detections.ok()) return detections.error().WithContext("zoom calibration");
     step.width = frame->image.cols;

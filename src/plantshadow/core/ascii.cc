@@ -1,11 +1,8 @@
 #include "plantshadow/core/ascii.h"
 
 namespace plantshadow {
-namespace {
 
 bool IsAsciiSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
-
-}  // namespace
 
 std::string AsciiLower(std::string_view text) {
   std::string out(text);

@@ -13,6 +13,8 @@ TEST(Ascii, LowerChangesOnlyAsciiLetters) {
 }
 
 TEST(Ascii, TrimTakesSpaceTabCrLfFromBothEndsOnly) {
+  for (char c : {' ', '\t', '\r', '\n'}) EXPECT_TRUE(IsAsciiSpace(c)) << int{c};
+  for (char c : {'\v', '\f', 'a', '\0'}) EXPECT_FALSE(IsAsciiSpace(c)) << int{c};
   EXPECT_EQ(TrimAsciiSpace(" \t\r\n boundary=--myboundary \r\n"), "boundary=--myboundary");
   EXPECT_EQ(TrimAsciiSpace("a b\tc"), "a b\tc");
   EXPECT_EQ(TrimAsciiSpace(" \t\r\n"), "");

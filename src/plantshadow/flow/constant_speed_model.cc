@@ -416,13 +416,9 @@ Transport ConstantSpeedTransport(const std::vector<RtlsSample>& s, const VisitWo
 
 ProductFlow AnalyzeTrackConstantSpeed(const TagTrack& track, const FlowLayout& layout, const FlowOptions& fo) {
   const ConstantSpeedOptions& o = fo.constant_speed;
-  ProductFlow product;
-  product.tag = track.tag;
+  ProductFlow product = ProductFlowOf(track);
   const std::vector<RtlsSample>& s = track.samples;
-  product.samples = static_cast<int64_t>(s.size());
   if (s.empty()) return product;
-  product.first_seen = s.front().t;
-  product.last_seen = s.back().t;
 
   const std::vector<Run> runs = BridgeExcursions(ZoneRuns(s, layout), s, o.max_excursion_s);
   std::vector<VisitWork> work;

@@ -183,13 +183,9 @@ Transport MakeTransport(const std::vector<Stop>& stops, const std::vector<StopTi
 }
 
 ProductFlow AnalyzeTrack(const TagTrack& track, const FlowLayout& layout, const FlowOptions& o) {
-  ProductFlow product;
-  product.tag = track.tag;
+  ProductFlow product = ProductFlowOf(track);
   const std::vector<RtlsSample>& s = track.samples;
-  product.samples = static_cast<int64_t>(s.size());
   if (s.empty()) return product;
-  product.first_seen = s.front().t;
-  product.last_seen = s.back().t;
   const Segmentation seg = SegmentTrack(s, o.segmentation);
   product.outliers = seg.outliers;
   product.noise_sigma = seg.sigma;
@@ -233,6 +229,16 @@ void AddFacilityFigures(const std::vector<std::vector<std::pair<double, double>>
 }
 
 }  // namespace
+
+ProductFlow ProductFlowOf(const TagTrack& track) {
+  ProductFlow product;
+  product.tag = track.tag;
+  product.samples = static_cast<int64_t>(track.samples.size());
+  if (track.samples.empty()) return product;
+  product.first_seen = track.samples.front().t;
+  product.last_seen = track.samples.back().t;
+  return product;
+}
 
 Status FlowOptions::Check() const {
   if (!std::isfinite(margin) || margin < 0.0) return MakeError(ErrorCode::kInvalidArgument, "flow: margin must be >= 0 m");

@@ -126,6 +126,10 @@ struct ProductFlow {
   double path_length = 0.0;  // sum of the transports' path lengths
 };
 
+// A track's product before its visits: tag, sample count, first and last seen
+// (where each motion model's analysis of a track starts).
+ProductFlow ProductFlowOf(const TagTrack& track);
+
 struct FacilityFlow {
   std::string id, name;
   int visits = 0;

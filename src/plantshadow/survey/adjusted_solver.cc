@@ -38,17 +38,7 @@ namespace {
 // yaw at the height found, then the facility.
 Result<FacilityEstimate> LocateRangedFacility(const CameraPoseWithCovariance& camera, const MarkSighting& sighting,
                                               const MarkerMounting& mounting, const std::string& what) {
-  const MarkHeight& h = *sighting.height;
-  RangedMarkInput in;
-  in.bearing_in_camera = sighting.bearing_in_camera;
-  in.sigma_pan = sighting.sigma_pan;
-  in.sigma_tilt = sighting.sigma_tilt;
-  in.range = h.range;
-  in.sigma_range = h.sigma_range;
-  in.prior_height = h.planned;
-  in.sigma_prior_height = h.sigma_planned;
-  in.sigma_marker_yaw = sighting.sigma_marker_yaw;
-  auto mark = MarkFromRangeAndPrior(camera, in);
+  auto mark = MarkFromRangeAndPrior(camera, ToRangedMarkInput(sighting));
   if (!mark.ok()) return mark.error().WithContext(what);
   auto yaw = AdjustedMarkerYaw(camera.plant_from_camera, sighting, mark->planar.position.z());
   if (!yaw.ok()) return yaw.error().WithContext(what + ": marker yaw");

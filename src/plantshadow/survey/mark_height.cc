@@ -29,7 +29,9 @@ constexpr double kSquareFloor = 0.005;
 // corner coordinate), which TagRangeOf keeps as the floor; for one seen
 // obliquely, with short edges meeting at sharp image angles, it is more
 // (1.2-3 x at 75 deg off the nadir: mark_height_test.cc, learning-factory).
-double RangeSigmaFromEdgeLines(const std::array<Eigen::Vector2d, 4>& px, double mean_edge, double pixel_sigma,
+// `range` is range_of(px), which the caller has.
+double RangeSigmaFromEdgeLines(const std::array<Eigen::Vector2d, 4>& px, double range, double mean_edge,
+                               double pixel_sigma,
                                const std::function<double(const std::array<Eigen::Vector2d, 4>&)>& range_of) {
   struct Line {
     Eigen::Vector2d point, direction;
@@ -55,7 +57,6 @@ double RangeSigmaFromEdgeLines(const std::array<Eigen::Vector2d, 4>& px, double 
     return true;
   };
   const double k = 0.5 * pixel_sigma * std::sqrt(mean_edge);
-  const double r0 = range_of(px);
   double variance = 0.0;
   for (size_t i = 0; i < 4; ++i) {
     const double sigma_offset = k / std::sqrt(length[i]);
@@ -71,7 +72,7 @@ double RangeSigmaFromEdgeLines(const std::array<Eigen::Vector2d, 4>& px, double 
       }
       std::array<Eigen::Vector2d, 4> c;
       if (!corners_of(moved, &c)) return std::numeric_limits<double>::infinity();
-      const double dr = (range_of(c) - r0) / step;  // the range's change for 1 σ of this parameter
+      const double dr = (range_of(c) - range) / step;  // the range's change for 1 σ of this parameter
       variance += dr * dr;
     }
   }
@@ -98,7 +99,7 @@ Result<MeasuredQuad> TagRangeOf(const Observations& o, const TagObservation& t, 
     auto r = RangeFromQuad(bearings, centre, normal, quad_edge, t.intrinsics.fx, 0.0);
     return r.ok() ? r->range : std::numeric_limits<double>::quiet_NaN();
   };
-  const double sigma = RangeSigmaFromEdgeLines(t.corners, q.edge_px, q.pixel_sigma, range_of);
+  const double sigma = RangeSigmaFromEdgeLines(t.corners, q.range.range, q.edge_px, q.pixel_sigma, range_of);
   // Never below the corner model; a degenerate quad (NaN or infinite σ) keeps the corner model's.
   if (std::isfinite(sigma)) q.range.relative_sigma = std::max(q.range.relative_sigma, sigma / q.range.range);
   return q;

@@ -24,6 +24,21 @@ MarkerSighting ToMarkerSighting(const MarkSighting& sighting, double height, dou
   return ms;
 }
 
+RangedMarkInput ToRangedMarkInput(const MarkSighting& sighting) {
+  PS_CHECK(sighting.height.has_value(), "ToRangedMarkInput: a sighting without a height");
+  const MarkHeight& h = *sighting.height;
+  RangedMarkInput in;
+  in.bearing_in_camera = sighting.bearing_in_camera;
+  in.sigma_pan = sighting.sigma_pan;
+  in.sigma_tilt = sighting.sigma_tilt;
+  in.range = h.range;
+  in.sigma_range = h.sigma_range;
+  in.prior_height = h.planned;
+  in.sigma_prior_height = h.sigma_planned;
+  in.sigma_marker_yaw = sighting.sigma_marker_yaw;
+  return in;
+}
+
 std::unique_ptr<ShadowSolver> MakeShadowSolver(SolveMethod method, const AdjustedResectionOptions& resection) {
   switch (method) {
     case SolveMethod::kPaper: return std::make_unique<PaperSolver>(resection);

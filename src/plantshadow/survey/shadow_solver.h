@@ -32,6 +32,7 @@
 #include "plantshadow/geometry/adjusted_resection.h"
 #include "plantshadow/geometry/bearing.h"
 #include "plantshadow/geometry/facility_uncertainty.h"
+#include "plantshadow/geometry/ranged_mark.h"
 
 namespace plantshadow {
 
@@ -78,6 +79,11 @@ struct MarkSighting {
 // The sighting as geometry/facility_uncertainty.h takes it, with the marker's
 // height and its yaw as a chain measured it.
 MarkerSighting ToMarkerSighting(const MarkSighting& sighting, double height, double yaw);
+
+// The sighting as geometry/ranged_mark.h takes it: its bearing with σ, its
+// height's range and the plan's height as the prior (none where sigma_planned
+// is nullopt), its yaw σ. Precondition: sighting.height is set.
+RangedMarkInput ToRangedMarkInput(const MarkSighting& sighting);
 
 class ShadowSolver {
  public:

@@ -170,12 +170,8 @@ std::optional<FacilityHeight> MeasureHeights(const FacilityContext& c, const Fac
   double info = 0.0, sum = 0.0, planned = 0.0, planned_sigma = 0.0;
   for (MarkSighting& m : *sightings) {
     if (!m.height->range) continue;
-    RangedMarkInput in;
-    in.bearing_in_camera = m.bearing_in_camera;
-    in.sigma_pan = m.sigma_pan;
-    in.sigma_tilt = m.sigma_tilt;
-    in.range = m.height->range;
-    in.sigma_range = m.height->sigma_range;
+    RangedMarkInput in = ToRangedMarkInput(m);
+    in.sigma_prior_height.reset();  // the range alone: it is held against the plan below
     auto alone = MarkFromRangeAndPrior(c.camera, in);
     if (!alone.ok()) {
       m.height->range.reset();

@@ -12,8 +12,6 @@
 namespace plantshadow {
 namespace {
 
-bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
-
 std::optional<DigestAlgorithm> AlgorithmFromName(const std::string& name) {
   const std::string n = AsciiLower(name);
   if (n.empty() || n == "md5") return DigestAlgorithm::kMd5;
@@ -45,7 +43,7 @@ std::string ReadParamValue(std::string_view s, std::size_t& i) {
     if (i < s.size()) ++i;  // the closing quote
     return value;
   }
-  while (i < s.size() && s[i] != ',' && !IsSpace(s[i])) value.push_back(s[i++]);
+  while (i < s.size() && s[i] != ',' && !IsAsciiSpace(s[i])) value.push_back(s[i++]);
   return value;
 }
 
@@ -54,19 +52,19 @@ std::string ReadParamValue(std::string_view s, std::size_t& i) {
 void SplitChallenges(std::string_view s, std::vector<RawChallenge>& out) {
   std::size_t i = 0;
   while (i < s.size()) {
-    while (i < s.size() && (IsSpace(s[i]) || s[i] == ',')) ++i;
+    while (i < s.size() && (IsAsciiSpace(s[i]) || s[i] == ',')) ++i;
     const std::size_t start = i;
-    while (i < s.size() && !IsSpace(s[i]) && s[i] != '=' && s[i] != ',') ++i;
+    while (i < s.size() && !IsAsciiSpace(s[i]) && s[i] != '=' && s[i] != ',') ++i;
     const std::string token = AsciiLower(s.substr(start, i - start));
     if (token.empty()) {
       if (i < s.size()) ++i;  // a stray '=': skip it
       continue;
     }
     std::size_t j = i;
-    while (j < s.size() && IsSpace(s[j])) ++j;
+    while (j < s.size() && IsAsciiSpace(s[j])) ++j;
     if (j < s.size() && s[j] == '=' && !out.empty()) {
       i = j + 1;
-      while (i < s.size() && IsSpace(s[i])) ++i;
+      while (i < s.size() && IsAsciiSpace(s[i])) ++i;
       out.back().params[token] = ReadParamValue(s, i);
     } else {
       out.push_back({token, {}});
@@ -188,9 +186,7 @@ AuthenticateHeaders ParseWwwAuthenticate(const std::vector<std::string>& values)
     while (at <= qop.size()) {
       std::size_t end = qop.find(',', at);
       if (end == std::string::npos) end = qop.size();
-      std::string item = qop.substr(at, end - at);
-      while (!item.empty() && IsSpace(item.front())) item.erase(item.begin());
-      while (!item.empty() && IsSpace(item.back())) item.pop_back();
+      const std::string_view item = TrimAsciiSpace(std::string_view(qop).substr(at, end - at));
       if (item == "auth") c.qop_auth = true;
       if (item == "auth-int") c.qop_auth_int = true;
       at = end + 1;
